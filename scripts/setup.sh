@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# Installs every Debian 12 package finforge needs to build, test and run. Idempotent, non-interactive.
+# The one list of the project's system dependencies; the README explains why each one is here.
+set -euo pipefail
+
+packages=(
+  build-essential cmake pkg-config  # toolchain
+  libode-dev                        # rigid-body dynamics (the simulator)
+  libeigen3-dev                     # small vector maths in the hydrodynamic force functions
+  nlohmann-json3-dev                # design, experiment and result files
+  libcli11-dev                      # the command line
+  libgtest-dev                      # the test suite
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+
+if [ ${#missing[@]} -gt 0 ]; then
+  sudo_cmd=""
+  [ "$(id -u)" -ne 0 ] && sudo_cmd="sudo"
+  export DEBIAN_FRONTEND=noninteractive
+  $sudo_cmd apt-get update -qq
+  $sudo_cmd apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+echo "setup: all ${#packages[@]} packages present"

@@ -1,0 +1,26 @@
+// Shared pieces of the command line: design flags with units, output helpers, the error contract.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <string>
+
+#include "fin_design.h"
+
+namespace finforge::cli {
+
+// Flags that override a design file's values. Empty string: not given.
+struct DesignFlags {
+  std::string modulus, length, height, thickness, frequency, amplitude, bias, duration, dt, hydro;
+  int segments = 0;  // 0: not given
+};
+
+void add_design_flags(CLI::App& command, DesignFlags& flags);
+
+// The built-in default design, or the file, with the flags applied on top; validated.
+FinDesign resolve_design(const std::string& design_file, const DesignFlags& flags);
+
+// Runs a command body: InputError -> one line on stderr, exit 2; any other error -> exit 1.
+int guarded(const std::function<int()>& body);
+
+}  // namespace finforge::cli

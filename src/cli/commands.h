@@ -1,0 +1,11 @@
+// Each command registers itself on the top-level app; its callback stores the exit status in `status`.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace finforge::cli {
+
+void register_simulate(CLI::App& app, int& status);
+void register_bench(CLI::App& app, int& status);
+
+}  // namespace finforge::cli
