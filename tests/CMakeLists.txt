@@ -1,1 +1,26 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
 
+# One test binary per library; ctest runs each test case on its own.
+function(finforge_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE GTest::gtest GTest::gtest_main ${FINFORGE_TEST_LIBS})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+set(FINFORGE_TEST_LIBS finforge_sim)
+finforge_test(sim_tests
+  units_test.cpp
+  fin_design_test.cpp
+  hydrodynamics_test.cpp
+  simulation_test.cpp
+  simulation_stability_test.cpp
+  simulation_accuracy_test.cpp
+)
+# Counts heap allocations through a replaced global operator new: a binary of its own.
+finforge_test(step_allocation_test step_allocation_test.cpp)
+
+finforge_test(cli_tests cli_test.cpp)
+target_compile_definitions(cli_tests PRIVATE FINFORGE_BINARY="$<TARGET_FILE:finforge>"
+                           FINFORGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(cli_tests finforge)

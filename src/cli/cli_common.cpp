@@ -1,5 +1,6 @@
 #include "cli_common.h"
 
+#include <charconv>
 #include <iostream>
 
 #include "design_io.h"
@@ -27,7 +28,7 @@ FinDesign resolve_design(const std::string& file, const DesignFlags& f) {
   if (!f.length.empty()) d.fin.length_m = parse_quantity(f.length, Dimension::kLength, "--length");
   if (!f.height.empty()) d.fin.height_m = parse_quantity(f.height, Dimension::kLength, "--height");
   if (!f.thickness.empty()) d.fin.thickness_m = parse_quantity(f.thickness, Dimension::kLength, "--thickness");
-  if (f.segments != 0) d.fin.segments = f.segments;
+  if (!f.segments.empty()) d.fin.segments = parse_integer(f.segments, "--segments");
   if (!f.frequency.empty())
     d.gait.frequency_hz = parse_quantity(f.frequency, Dimension::kFrequency, "--frequency");
   if (!f.amplitude.empty()) d.gait.amplitude_rad = parse_quantity(f.amplitude, Dimension::kAngle, "--amplitude");
@@ -49,6 +50,14 @@ FinDesign resolve_design(const std::string& file, const DesignFlags& f) {
     throw InputError((file.empty() ? std::string("design") : file) + ": " + e.what());
   }
   return d;
+}
+
+int parse_integer(const std::string& text, const std::string& field) {
+  int value = 0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (ec != std::errc() || end != text.data() + text.size() || text.empty())
+    throw InputError(field + ": '" + text + "' is not an integer");
+  return value;
 }
 
 int guarded(const std::function<int()>& body) {

@@ -11,14 +11,16 @@ namespace finforge::cli {
 
 // Flags that override a design file's values. Empty string: not given.
 struct DesignFlags {
-  std::string modulus, length, height, thickness, frequency, amplitude, bias, duration, dt, hydro;
-  int segments = 0;  // 0: not given
+  std::string modulus, length, height, thickness, segments, frequency, amplitude, bias, duration, dt, hydro;
 };
 
 void add_design_flags(CLI::App& command, DesignFlags& flags);
 
 // The built-in default design, or the file, with the flags applied on top; validated.
 FinDesign resolve_design(const std::string& design_file, const DesignFlags& flags);
+
+// Parses a whole decimal integer, or throws InputError naming `field`.
+int parse_integer(const std::string& text, const std::string& field);
 
 // Runs a command body: InputError -> one line on stderr, exit 2; any other error -> exit 1.
 int guarded(const std::function<int()>& body);

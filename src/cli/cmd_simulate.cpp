@@ -29,6 +29,7 @@ int run_simulate(const SimulateArgs& args) {
   if (!args.trajectory_file.empty()) {
     writer = std::make_unique<CsvTrajectoryWriter>(design.fin.segments);
     options.observer = writer.get();
+    options.sample_interval_s = 0.0;  // every step
   }
   const SimulationResult r = simulate(model, options);
   if (writer) write_file_atomically(args.trajectory_file, writer->text());

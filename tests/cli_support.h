@@ -1,0 +1,61 @@
+// Runs the finforge binary as a user would and captures what it prints.
+#pragma once
+
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace finforge::testing_support {
+
+struct CommandResult {
+  int status = -1;
+  std::string out;
+  std::string err;
+};
+
+inline std::string read_text(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// `args` is appended to the binary's path as shell words.
+inline CommandResult run_finforge(const std::string& args) {
+  static int counter = 0;
+  const auto dir = std::filesystem::temp_directory_path();
+  const auto err_path = dir / ("finforge_cli_err_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
+  const std::string command = std::string(FINFORGE_BINARY) + " " + args + " 2>" + err_path.string();
+  CommandResult r;
+  FILE* pipe = ::popen(command.c_str(), "r");
+  if (pipe == nullptr) return r;
+  std::array<char, 4096> buffer{};
+  std::size_t n = 0;
+  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) r.out.append(buffer.data(), n);
+  const int raw = ::pclose(pipe);
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  r.err = read_text(err_path);
+  std::filesystem::remove(err_path);
+  return r;
+}
+
+inline int line_count(const std::string& s) {
+  int lines = 0;
+  for (const char c : s) lines += c == '\n';
+  return lines;
+}
+
+// A fresh empty folder for one test.
+inline std::filesystem::path scratch_dir(const std::string& name) {
+  const auto p = std::filesystem::temp_directory_path() / ("finforge_test_" + name + "_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(p);
+  std::filesystem::create_directories(p);
+  return p;
+}
+
+}  // namespace finforge::testing_support
