@@ -32,13 +32,27 @@ target_link_libraries(finforge_sim PUBLIC PkgConfig::ODE Eigen3::Eigen nlohmann_
                       Threads::Threads)
 target_compile_definitions(finforge_sim PUBLIC FINFORGE_VERSION="${PROJECT_VERSION}")
 
+# Generic plotting (SVG), used by every stage that draws a figure.
+add_library(finforge_plot src/svg_plot.cpp)
+target_include_directories(finforge_plot PUBLIC src)
+
+# Generic optimisers and the parallel batch evaluator: know nothing of fins.
+add_library(finforge_optim src/optimizer.cpp src/thread_pool.cpp src/batch_evaluator.cpp)
+target_include_directories(finforge_optim PUBLIC src)
+target_link_libraries(finforge_optim PUBLIC Threads::Threads)
+
+# Evolution of fins: experiments, the runner with checkpoints, its figures.
+add_library(finforge_evolve src/experiment.cpp src/evolution_runner.cpp src/evolution_figures.cpp)
+target_link_libraries(finforge_evolve PUBLIC finforge_sim finforge_optim finforge_plot)
+
 add_executable(finforge
   src/cli/main.cpp
   src/cli/cli_common.cpp
   src/cli/cmd_simulate.cpp
   src/cli/cmd_bench.cpp
+  src/cli/cmd_evolve.cpp
 )
-target_link_libraries(finforge PRIVATE finforge_sim CLI11::CLI11)
+target_link_libraries(finforge PRIVATE finforge_sim finforge_evolve CLI11::CLI11)
 set_target_properties(finforge PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 include(CTest)

@@ -27,6 +27,9 @@ constexpr double kOdeAngleSign = -1.0;
 struct WorldDeleter {
   void operator()(dxWorld* w) const { dWorldDestroy(w); }
 };
+struct ThreadingDeleter {
+  void operator()(dxThreadingImplementation* t) const { dThreadingFreeImplementation(t); }
+};
 
 Vec2 xy(const dReal* v) { return Vec2(v[0], v[1]); }
 
@@ -74,11 +77,13 @@ std::string describe(const char* what, double value, const char* unit) {
 void ensure_ode_ready_on_this_thread() {
   static std::once_flag global_init;
   std::call_once(global_init, [] { dInitODE2(0); });
-  thread_local bool thread_ready = false;
-  if (!thread_ready) {
-    dAllocateODEDataForThread(dAllocateMaskAll);
-    thread_ready = true;
-  }
+  // Released when the thread ends, so that short-lived threads do not leak ODE's per-thread data.
+  struct ThreadData {
+    ThreadData() { dAllocateODEDataForThread(dAllocateMaskAll); }
+    ~ThreadData() { dCleanupODEAllDataForThread(); }
+  };
+  thread_local ThreadData thread_data;
+  (void)thread_data;
 }
 
 FishModel make_model(const FinDesign& design) {
@@ -122,8 +127,14 @@ SimulationResult simulate(const FishModel& model, const SimulationOptions& optio
   SimulationResult result;
   result.fin_stiffness_n_m = model.fin_stiffness_n_m;
 
+  // ODE's default stepping "threading" object is one global shared by every world: racing on it from
+  // several threads aborts. Each world gets its own single-threaded one (destroyed after the world).
+  const std::unique_ptr<dxThreadingImplementation, ThreadingDeleter> threading(
+      dThreadingAllocateSelfThreadedImplementation());
   const std::unique_ptr<dxWorld, WorldDeleter> world_owner(dWorldCreate());
   const dWorldID world = world_owner.get();
+  dWorldSetStepThreadingImplementation(world, dThreadingImplementationGetFunctions(threading.get()),
+                                       threading.get());
   dWorldSetGravity(world, 0, 0, 0);  // horizontal plane, neutral buoyancy
 
   // The fish faces +x with its centre at the origin; the fin extends from its tail towards -x.

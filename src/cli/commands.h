@@ -7,5 +7,6 @@ namespace finforge::cli {
 
 void register_simulate(CLI::App& app, int& status);
 void register_bench(CLI::App& app, int& status);
+void register_evolve(CLI::App& app, int& status);
 
 }  // namespace finforge::cli

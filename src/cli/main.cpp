@@ -11,6 +11,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", FINFORGE_VERSION);
   int status = 0;
   finforge::cli::register_simulate(app, status);
+  finforge::cli::register_evolve(app, status);
   finforge::cli::register_bench(app, status);
   try {
     app.parse(argc, argv);

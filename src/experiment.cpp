@@ -1,0 +1,231 @@
+#include "experiment.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <memory>
+#include <numbers>
+
+#include "design_io.h"
+#include "json_reader.h"
+#include "simulation.h"
+
+namespace finforge {
+namespace {
+
+[[noreturn]] void reject(const std::string& field, const std::string& value, const std::string& expected) {
+  throw InputError(field + ": " + value + " is out of range (expected " + expected + ")");
+}
+
+std::string str(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+}  // namespace
+
+const std::vector<std::string>& known_gene_names() {
+  static const std::vector<std::string> names = {"youngs_modulus_gpa", "length_cm",    "height_cm", "thickness_mm",
+                                                 "frequency_hz",       "amplitude_deg", "bias_deg"};
+  return names;
+}
+
+void validate(const ExperimentDef& e) {
+  if (e.runs < 1 || e.runs > 100000) reject("runs", std::to_string(e.runs), "1 .. 100000");
+  if (e.algorithm == AlgorithmKind::kHillClimber && (e.evaluations < 1 || e.evaluations > 10000000))
+    reject("evaluations", std::to_string(e.evaluations), "1 .. 10000000");
+  if (e.algorithm == AlgorithmKind::kGenetic) {
+    if (e.population < 2 || e.population > 100000) reject("population", std::to_string(e.population), "2 .. 100000");
+    if (e.generations < 0 || e.generations > 100000)
+      reject("generations", std::to_string(e.generations), "0 .. 100000");
+    if (e.tournament_size < 1 || e.tournament_size > e.population)
+      reject("tournament_size", std::to_string(e.tournament_size), "1 .. population");
+  }
+  if (!(e.elite_fraction >= 0 && e.elite_fraction < 1)) reject("elite_fraction", str(e.elite_fraction), "0 .. <1");
+  if (!(e.crossover_rate >= 0 && e.crossover_rate <= 1)) reject("crossover_rate", str(e.crossover_rate), "0 .. 1");
+  if (!(e.mutation_rate >= 0 && e.mutation_rate <= 1)) reject("mutation_rate", str(e.mutation_rate), "0 .. 1");
+  if (e.genes.empty()) throw InputError("genes: [] is empty (expected at least one gene)");
+  const auto& known = known_gene_names();
+  for (std::size_t i = 0; i < e.genes.size(); ++i) {
+    const GeneDef& g = e.genes[i];
+    const std::string field = "genes[" + std::to_string(i) + "]";
+    if (std::find(known.begin(), known.end(), g.name) == known.end())
+      throw InputError(field + ".name: '" + g.name + "' is not a gene (expected one of: youngs_modulus_gpa, "
+                       "length_cm, height_cm, thickness_mm, frequency_hz, amplitude_deg, bias_deg)");
+    for (std::size_t j = 0; j < i; ++j)
+      if (e.genes[j].name == g.name) throw InputError(field + ".name: '" + g.name + "' appears twice");
+    if (!(g.min < g.max)) reject(field + ".max", str(g.max), "> min (" + str(g.min) + ")");
+    if (!(g.mutation_variance >= 0)) reject(field + ".mutation_variance", str(g.mutation_variance), ">= 0");
+  }
+  const bool has_length = std::any_of(e.genes.begin(), e.genes.end(), [](auto& g) { return g.name == "length_cm"; });
+  const bool has_height = std::any_of(e.genes.begin(), e.genes.end(), [](auto& g) { return g.name == "height_cm"; });
+  if (e.fixed_area_m2 < 0) reject("fixed_area_cm2", str(e.fixed_area_m2 * 1e4), ">= 0");
+  if (e.fixed_area_m2 > 0 && !has_length)
+    throw InputError("fixed_area_cm2: " + str(e.fixed_area_m2 * 1e4) + " needs a length_cm gene (expected one)");
+  if (e.fixed_area_m2 > 0 && has_height)
+    throw InputError("fixed_area_cm2: set together with a height_cm gene (expected one or the other)");
+  validate(e.design);
+}
+
+ExperimentDef experiment_from_json(const nlohmann::json& document, const std::string& source,
+                                   const std::string& base_dir) {
+  ExperimentDef e;
+  JsonObjectReader r(document, source);
+  r.string("description", e.description);
+  std::string text;
+  if (r.string("algorithm", text)) {
+    if (text == "hill_climber") e.algorithm = AlgorithmKind::kHillClimber;
+    else if (text == "genetic") e.algorithm = AlgorithmKind::kGenetic;
+    else throw InputError(r.field("algorithm") + ": '" + text + "' is not known (expected hill_climber or genetic)");
+  }
+  r.integer("runs", e.runs);
+  long long seed = 1;
+  if (r.integer("seed", seed)) {
+    if (seed < 0) throw InputError(r.field("seed") + ": " + std::to_string(seed) + " is out of range (expected >= 0)");
+    e.seed = static_cast<std::uint64_t>(seed);
+  }
+  r.integer("evaluations", e.evaluations);
+  r.integer("population", e.population);
+  r.integer("generations", e.generations);
+  r.integer("tournament_size", e.tournament_size);
+  r.number("elite_fraction", e.elite_fraction);
+  r.number("crossover_rate", e.crossover_rate);
+  r.number("mutation_rate", e.mutation_rate);
+  if (r.string("bounds_rule", text)) {
+    if (text == "reflect") e.bounds_rule = BoundsRule::kReflect;
+    else if (text == "clamp") e.bounds_rule = BoundsRule::kClamp;
+    else throw InputError(r.field("bounds_rule") + ": '" + text + "' is not known (expected reflect or clamp)");
+  }
+  if (r.string("fitness", text)) {
+    if (text == "mean_speed") e.fitness = FitnessKind::kMeanSpeed;
+    else if (text == "steady_speed") e.fitness = FitnessKind::kSteadySpeed;
+    else throw InputError(r.field("fitness") + ": '" + text + "' is not known (expected mean_speed or steady_speed)");
+  }
+  if (const nlohmann::json* genes = r.child("genes")) {
+    if (!genes->is_array()) throw InputError(r.field("genes") + ": is not an array (expected [ {...}, ... ])");
+    for (std::size_t i = 0; i < genes->size(); ++i) {
+      JsonObjectReader g((*genes)[i], r.field("genes[" + std::to_string(i) + "]"));
+      GeneDef def;
+      g.string("name", def.name);
+      g.number("min", def.min);
+      g.number("max", def.max);
+      g.number("mutation_variance", def.mutation_variance);
+      g.reject_unknown_keys();
+      e.genes.push_back(def);
+    }
+  }
+  r.number("fixed_area_cm2", e.fixed_area_m2, 1e-4);
+  const nlohmann::json* design = r.child("design");
+  std::string design_file;
+  r.string("design_file", design_file);
+  if (design != nullptr && !design_file.empty())
+    throw InputError(r.field("design_file") + ": given together with design (expected one or the other)");
+  if (design != nullptr) e.design = design_from_json(*design, source + ": design");
+  if (!design_file.empty()) {
+    const std::filesystem::path p = std::filesystem::path(design_file).is_absolute()
+                                        ? std::filesystem::path(design_file)
+                                        : std::filesystem::path(base_dir) / design_file;
+    e.design = read_design_file(p.string());
+  }
+  r.reject_unknown_keys();
+  try {
+    validate(e);
+  } catch (const InputError& err) {
+    throw InputError(source + ": " + err.what());
+  }
+  return e;
+}
+
+ExperimentDef read_experiment_file(const std::string& path) {
+  return experiment_from_json(read_json_file(path), path, std::filesystem::path(path).parent_path().string());
+}
+
+nlohmann::json experiment_to_json(const ExperimentDef& e) {
+  nlohmann::json j;
+  j["description"] = e.description;
+  j["algorithm"] = e.algorithm == AlgorithmKind::kHillClimber ? "hill_climber" : "genetic";
+  j["runs"] = e.runs;
+  j["seed"] = e.seed;
+  if (e.algorithm == AlgorithmKind::kHillClimber) {
+    j["evaluations"] = e.evaluations;
+  } else {
+    j["population"] = e.population;
+    j["generations"] = e.generations;
+    j["tournament_size"] = e.tournament_size;
+    j["elite_fraction"] = e.elite_fraction;
+    j["crossover_rate"] = e.crossover_rate;
+    j["mutation_rate"] = e.mutation_rate;
+  }
+  j["bounds_rule"] = e.bounds_rule == BoundsRule::kReflect ? "reflect" : "clamp";
+  j["fitness"] = e.fitness == FitnessKind::kMeanSpeed ? "mean_speed" : "steady_speed";
+  j["genes"] = nlohmann::json::array();
+  for (const auto& g : e.genes)
+    j["genes"].push_back({{"name", g.name}, {"min", g.min}, {"max", g.max}, {"mutation_variance", g.mutation_variance}});
+  if (e.fixed_area_m2 > 0) j["fixed_area_cm2"] = e.fixed_area_m2 * 1e4;
+  j["design"] = design_to_json(e.design);
+  return j;
+}
+
+FinDesign apply_genes(const ExperimentDef& e, const Genes& genes) {
+  FinDesign d = e.design;
+  constexpr double kDeg = std::numbers::pi / 180.0;
+  for (std::size_t i = 0; i < e.genes.size(); ++i) {
+    const std::string& n = e.genes[i].name;
+    const double v = genes[i];
+    if (n == "youngs_modulus_gpa") d.fin.youngs_modulus_pa = v * 1e9;
+    else if (n == "length_cm") d.fin.length_m = v * 1e-2;
+    else if (n == "height_cm") d.fin.height_m = v * 1e-2;
+    else if (n == "thickness_mm") d.fin.thickness_m = v * 1e-3;
+    else if (n == "frequency_hz") d.gait.frequency_hz = v;
+    else if (n == "amplitude_deg") d.gait.amplitude_rad = v * kDeg;
+    else if (n == "bias_deg") d.gait.bias_rad = v * kDeg;
+  }
+  if (e.fixed_area_m2 > 0 && d.fin.length_m > 0) d.fin.height_m = e.fixed_area_m2 / d.fin.length_m;
+  return d;
+}
+
+std::vector<GeneBounds> FinProblem::bounds() const {
+  std::vector<GeneBounds> b;
+  for (const auto& g : experiment_.genes) b.push_back({g.min, g.max});
+  return b;
+}
+
+Evaluation FinProblem::evaluate(const Genes& genes) const {
+  const FinDesign design = apply_genes(experiment_, genes);
+  try {
+    validate(design);
+  } catch (const InputError&) {
+    return {0.0, false};  // e.g. a modulus of exactly 0 at the bound
+  }
+  const SimulationResult r = simulate(make_model(design));
+  if (!r.valid) return {0.0, false};
+  const double speed = experiment_.fitness == FitnessKind::kMeanSpeed ? r.mean_speed_m_s : r.steady_speed_m_s;
+  return {speed * 100.0, true};
+}
+
+std::unique_ptr<Algorithm> make_algorithm(const ExperimentDef& e, int run) {
+  const std::uint64_t seed = derive_run_seed(e.seed, run);
+  std::vector<double> variance;
+  for (const auto& g : e.genes) variance.push_back(g.mutation_variance);
+  if (e.algorithm == AlgorithmKind::kHillClimber)
+    return std::make_unique<HillClimber>(HillClimberParams{e.evaluations, variance, e.bounds_rule}, seed);
+  GeneticParams p;
+  p.population = e.population;
+  p.generations = e.generations;
+  p.tournament_size = e.tournament_size;
+  p.elite_fraction = e.elite_fraction;
+  p.crossover_rate = e.crossover_rate;
+  p.mutation_rate = e.mutation_rate;
+  p.mutation_variance = variance;
+  p.bounds_rule = e.bounds_rule;
+  return std::make_unique<GeneticAlgorithm>(p, seed);
+}
+
+long planned_evaluations(const ExperimentDef& e) {
+  if (e.algorithm == AlgorithmKind::kHillClimber) return static_cast<long>(e.runs) * e.evaluations;
+  const long elites = elite_count(e.elite_fraction, e.population);
+  return static_cast<long>(e.runs) * (e.population + static_cast<long>(e.generations) * (e.population - elites));
+}
+
+}  // namespace finforge

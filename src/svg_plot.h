@@ -1,0 +1,29 @@
+// Minimal self-contained SVG charts (lines and scatter with axes and a legend): the figures of
+// evolve, sweep and trials. No dependency; opens in any browser and embeds in HTML.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace finforge {
+
+struct PlotSeries {
+  std::string label;
+  std::vector<double> x, y;
+  std::vector<double> y_error;  // optional, half-widths: drawn as error bars
+  std::string color = "#1f77b4";
+  bool line = true;      // false: markers only
+  double marker_radius = 0;  // > 0: draw markers
+  double opacity = 1.0;
+};
+
+struct PlotSpec {
+  std::string title, x_label, y_label;
+  bool log_x = false;
+  int width = 640, height = 400;
+  std::vector<PlotSeries> series;
+};
+
+std::string render_svg(const PlotSpec& spec);
+
+}  // namespace finforge

@@ -1,0 +1,54 @@
+#include "thread_pool.h"
+
+namespace finforge {
+
+ThreadPool::ThreadPool(int threads) {
+  if (threads <= 1) return;
+  workers_.reserve(threads);
+  for (int i = 0; i < threads; ++i) workers_.emplace_back([this] { worker_loop(); });
+}
+
+ThreadPool::~ThreadPool() {
+  {
+    std::lock_guard lock(mutex_);
+    stopping_ = true;
+  }
+  work_ready_.notify_all();
+  for (auto& w : workers_) w.join();
+}
+
+void ThreadPool::parallel_for(std::size_t count, const std::function<void(std::size_t)>& fn) {
+  if (workers_.empty()) {
+    for (std::size_t i = 0; i < count; ++i) fn(i);
+    return;
+  }
+  std::unique_lock lock(mutex_);
+  job_ = &fn;
+  job_count_ = count;
+  next_index_ = 0;
+  finished_ = 0;
+  ++generation_;
+  work_ready_.notify_all();
+  work_done_.wait(lock, [this] { return finished_ == job_count_; });
+  job_ = nullptr;
+}
+
+void ThreadPool::worker_loop() {
+  long seen_generation = 0;
+  std::unique_lock lock(mutex_);
+  for (;;) {
+    work_ready_.wait(lock, [&] { return stopping_ || (job_ != nullptr && generation_ != seen_generation); });
+    if (stopping_) return;
+    seen_generation = generation_;
+    while (next_index_ < job_count_) {
+      const std::size_t i = next_index_++;
+      const auto* fn = job_;
+      lock.unlock();
+      (*fn)(i);
+      lock.lock();
+      if (++finished_ == job_count_) work_done_.notify_all();
+    }
+  }
+}
+
+}  // namespace finforge
