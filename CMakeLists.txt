@@ -26,6 +26,7 @@ add_library(finforge_sim
   src/simulation.cpp
   src/trajectory.cpp
   src/simulation_report.cpp
+  src/analytic_model.cpp
 )
 target_include_directories(finforge_sim PUBLIC src)
 target_link_libraries(finforge_sim PUBLIC PkgConfig::ODE Eigen3::Eigen nlohmann_json::nlohmann_json
@@ -51,6 +52,7 @@ add_executable(finforge
   src/cli/cmd_simulate.cpp
   src/cli/cmd_bench.cpp
   src/cli/cmd_evolve.cpp
+  src/cli/cmd_sweep.cpp
 )
 target_link_libraries(finforge PRIVATE finforge_sim finforge_evolve CLI11::CLI11)
 set_target_properties(finforge PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -16,10 +16,20 @@ finforge_test(sim_tests
   simulation_test.cpp
   simulation_stability_test.cpp
   simulation_accuracy_test.cpp
+  analytic_model_test.cpp
 )
 # Counts heap allocations through a replaced global operator new: a binary of its own.
 finforge_test(step_allocation_test step_allocation_test.cpp)
 
+
+set(FINFORGE_TEST_LIBS finforge_optim)
+finforge_test(optim_tests optimizer_test.cpp)
+
+set(FINFORGE_TEST_LIBS finforge_evolve)
+finforge_test(evolve_tests evolution_test.cpp)
+target_compile_definitions(evolve_tests PRIVATE FINFORGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+set(FINFORGE_TEST_LIBS finforge_sim)
 finforge_test(cli_tests cli_test.cpp)
 target_compile_definitions(cli_tests PRIVATE FINFORGE_BINARY="$<TARGET_FILE:finforge>"
                            FINFORGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

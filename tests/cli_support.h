@@ -10,6 +10,8 @@
 #include <sstream>
 #include <string>
 
+#include "test_files.h"
+
 namespace finforge::testing_support {
 
 struct CommandResult {
@@ -17,13 +19,6 @@ struct CommandResult {
   std::string out;
   std::string err;
 };
-
-inline std::string read_text(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 // `args` is appended to the binary's path as shell words.
 inline CommandResult run_finforge(const std::string& args) {
@@ -48,14 +43,6 @@ inline int line_count(const std::string& s) {
   int lines = 0;
   for (const char c : s) lines += c == '\n';
   return lines;
-}
-
-// A fresh empty folder for one test.
-inline std::filesystem::path scratch_dir(const std::string& name) {
-  const auto p = std::filesystem::temp_directory_path() / ("finforge_test_" + name + "_" + std::to_string(::getpid()));
-  std::filesystem::remove_all(p);
-  std::filesystem::create_directories(p);
-  return p;
 }
 
 }  // namespace finforge::testing_support

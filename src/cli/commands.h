@@ -8,5 +8,7 @@ namespace finforge::cli {
 void register_simulate(CLI::App& app, int& status);
 void register_bench(CLI::App& app, int& status);
 void register_evolve(CLI::App& app, int& status);
+void register_model(CLI::App& app, int& status);
+void register_sweep(CLI::App& app, int& status);
 
 }  // namespace finforge::cli

@@ -12,6 +12,8 @@ int main(int argc, char** argv) {
   int status = 0;
   finforge::cli::register_simulate(app, status);
   finforge::cli::register_evolve(app, status);
+  finforge::cli::register_model(app, status);
+  finforge::cli::register_sweep(app, status);
   finforge::cli::register_bench(app, status);
   try {
     app.parse(argc, argv);
