@@ -71,8 +71,8 @@ double anchored_mean_thrust(const FinDesign& d, double stream_speed) {
       }
       const double v_par = v.dot(t[i]), v_perp = v.dot(nrm[i]);
       // f = -M (a.n) n + M w (v_par n + v_perp t); a = sum_j dc/dpsi_j psi_j'' + a_known.
-      const Vec2 known_force = -seg_mass * a_known.dot(nrm[i]) * nrm[i] +
-                               seg_mass * psid(i) * (v_par * nrm[i] + v_perp * t[i]);
+      const Vec2 known_force =
+          -seg_mass * a_known.dot(nrm[i]) * nrm[i] + seg_mass * psid(i) * (v_par * nrm[i] + v_perp * t[i]);
       for (int j = 0; j <= i; ++j) {
         const double wj = j < i ? l : 0.5 * l;
         const double nj = wj * nrm[j].dot(nrm[i]);  // n_i . dc_i/dpsi_j
@@ -97,8 +97,7 @@ double anchored_mean_thrust(const FinDesign& d, double stream_speed) {
       const Eigen::MatrixXd Mq = S.transpose() * A * S;
       const Eigen::VectorXd f = S.transpose() * (B - A * Eigen::VectorXd::Ones(n) * cmd.acceleration);
       // Springs and dampers implicit: (Mq + dt C + dt^2 K) qd' = Mq qd + dt (f - K q).
-      const Eigen::MatrixXd lhs =
-          Mq + (dt * c + dt * dt * k) * Eigen::MatrixXd::Identity(nq, nq);
+      const Eigen::MatrixXd lhs = Mq + (dt * c + dt * dt * k) * Eigen::MatrixXd::Identity(nq, nq);
       const Eigen::VectorXd qd_next = lhs.ldlt().solve(Mq * qd + dt * (f - k * q));
       qdd_like = (qd_next - qd) / dt;
       qd = qd_next;

@@ -13,9 +13,9 @@
 namespace finforge {
 
 struct AnalyticPrediction {
-  double speed_m_s = 0;             // where mean thrust equals body drag (0 when no thrust at rest)
-  double thrust_at_rest_n = 0;      // mean thrust with the body held in still water
-  double thrust_at_speed_n = 0;     // mean thrust at the predicted speed
+  double speed_m_s = 0;          // where mean thrust equals body drag (0 when no thrust at rest)
+  double thrust_at_rest_n = 0;   // mean thrust with the body held in still water
+  double thrust_at_speed_n = 0;  // mean thrust at the predicted speed
 };
 
 AnalyticPrediction predict_anchored(const FinDesign& design);

@@ -62,7 +62,8 @@ void read_simulation(JsonObjectReader& r, SimulationDef& sim) {
     } else if (hydro == "distributed") {
       sim.hydro_distribution = HydroDistribution::kDistributed;
     } else {
-      throw InputError(r.field("hydro_forces") + ": '" + hydro + "' is not known (expected lumped or distributed)");
+      throw InputError(r.field("hydro_forces") + ": '" + hydro +
+                       "' is not known (expected lumped or distributed)");
     }
   }
   r.integer("steady_cycles", sim.steady_cycles);
@@ -70,7 +71,8 @@ void read_simulation(JsonObjectReader& r, SimulationDef& sim) {
 }
 
 template <typename Def, typename ReadFn>
-void read_section(JsonObjectReader& top, const std::string& key, const std::string& source, Def& def, ReadFn read) {
+void read_section(JsonObjectReader& top, const std::string& key, const std::string& source, Def& def,
+                  ReadFn read) {
   if (const nlohmann::json* section = top.child(key)) {
     JsonObjectReader r(*section, source + ": " + key);
     read(r, def);
@@ -93,7 +95,9 @@ FinDesign design_from_json(const nlohmann::json& document, const std::string& so
   return design;
 }
 
-FinDesign read_design_file(const std::string& path) { return design_from_json(read_json_file(path), path); }
+FinDesign read_design_file(const std::string& path) {
+  return design_from_json(read_json_file(path), path);
+}
 
 nlohmann::json design_to_json(const FinDesign& d) {
   nlohmann::json j;
@@ -106,12 +110,10 @@ nlohmann::json design_to_json(const FinDesign& d) {
               {"segments", d.fin.segments},
               {"damping_time_ms", d.fin.damping_time_s * 1000.0}};
   if (!d.fin.material_code.empty()) j["fin"]["material"] = d.fin.material_code;
-  j["gait"] = {{"frequency_hz", d.gait.frequency_hz},
-               {"amplitude_deg", d.gait.amplitude_rad / kDegToRad},
-               {"bias_deg", d.gait.bias_rad / kDegToRad},
-               {"servo_torque_limit_n_m", d.gait.servo_torque_limit_n_m},
-               {"servo_gain_1_s", d.gait.servo_gain_1_s},
-               {"start_ramp_cycles", d.gait.start_ramp_cycles}};
+  j["gait"] = {
+      {"frequency_hz", d.gait.frequency_hz},     {"amplitude_deg", d.gait.amplitude_rad / kDegToRad},
+      {"bias_deg", d.gait.bias_rad / kDegToRad}, {"servo_torque_limit_n_m", d.gait.servo_torque_limit_n_m},
+      {"servo_gain_1_s", d.gait.servo_gain_1_s}, {"start_ramp_cycles", d.gait.start_ramp_cycles}};
   j["body"] = {{"length_cm", d.body.length_m * 100.0},
                {"mass_kg", d.body.mass_kg},
                {"yaw_inertia_kg_m2", d.body.yaw_inertia_kg_m2},
@@ -128,7 +130,8 @@ nlohmann::json design_to_json(const FinDesign& d) {
   j["simulation"] = {
       {"duration_s", d.simulation.duration_s},
       {"time_step_ms", d.simulation.time_step_s * 1000.0},
-      {"hydro_forces", d.simulation.hydro_distribution == HydroDistribution::kLumped ? "lumped" : "distributed"},
+      {"hydro_forces",
+       d.simulation.hydro_distribution == HydroDistribution::kLumped ? "lumped" : "distributed"},
       {"steady_cycles", d.simulation.steady_cycles}};
   return j;
 }

@@ -10,7 +10,8 @@
 
 namespace finforge {
 
-void write_evolution_figures(const ExperimentDef& e, const std::string& history_csv, const std::string& out_dir) {
+void write_evolution_figures(const ExperimentDef& e, const std::string& history_csv,
+                             const std::string& out_dir) {
   std::ifstream in(history_csv);
   std::string line;
   std::getline(in, line);  // header

@@ -35,7 +35,8 @@ Population population_from_json(const nlohmann::json& j) {
   Population p;
   p.generation = j.at("generation").get<int>();
   for (const auto& m : j.at("members"))
-    p.members.push_back({m.at("genes").get<Genes>(), {m.at("fitness").get<double>(), m.at("valid").get<bool>()}});
+    p.members.push_back(
+        {m.at("genes").get<Genes>(), {m.at("fitness").get<double>(), m.at("valid").get<bool>()}});
   return p;
 }
 
@@ -84,8 +85,9 @@ EvolutionResult run_evolution(const ExperimentDef& e, const EvolutionOptions& op
     if (cp.value("format", "") != kCheckpointFormat)
       throw InputError(checkpoint_path.string() + ": not a finforge evolution checkpoint");
     if (cp.at("experiment") != experiment_json)
-      throw InputError(checkpoint_path.string() +
-                       ": written for a different experiment (expected the same file and flags as the first run)");
+      throw InputError(
+          checkpoint_path.string() +
+          ": written for a different experiment (expected the same file and flags as the first run)");
     next_generation = cp.at("generation").get<int>() + 1;
     evaluations = cp.at("evaluations").get<long>();
     for (int r = 0; r < e.runs; ++r) {
@@ -133,7 +135,8 @@ EvolutionResult run_evolution(const ExperimentDef& e, const EvolutionOptions& op
                          {"history_bytes", fs::file_size(history_path)},
                          {"runs", nlohmann::json::array()}};
     for (const auto& run : runs)
-      cp["runs"].push_back({{"engine", run.algorithm->engine().state()}, {"population", population_to_json(run.population)}});
+      cp["runs"].push_back(
+          {{"engine", run.algorithm->engine().state()}, {"population", population_to_json(run.population)}});
     write_file_atomically(checkpoint_path.string(), cp.dump());
 
     progress.evaluations_done = evaluations;
@@ -156,7 +159,8 @@ EvolutionResult run_evolution(const ExperimentDef& e, const EvolutionOptions& op
   for (int r = 0; r < e.runs; ++r) {
     const Population& p = runs[r].population;
     result.runs.push_back({r, derive_run_seed(e.seed, r), p.members[p.best_index()]});
-    if (r == 0 || better(result.runs[r].best.evaluation, result.best.best.evaluation)) result.best = result.runs[r];
+    if (r == 0 || better(result.runs[r].best.evaluation, result.best.best.evaluation))
+      result.best = result.runs[r];
   }
   result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
@@ -177,8 +181,9 @@ EvolutionResult run_evolution(const ExperimentDef& e, const EvolutionOptions& op
                  {"height_cm", best_design.fin.height_m * 100.0}};
   write_file_atomically((dir / "results.json").string(), out.dump(2) + "\n");
   FinDesign described = best_design;
-  described.description = "Best fin of " + (e.description.empty() ? std::string("an evolution") : e.description) +
-                          " (run " + std::to_string(result.best.run) + ")";
+  described.description = "Best fin of " +
+                          (e.description.empty() ? std::string("an evolution") : e.description) + " (run " +
+                          std::to_string(result.best.run) + ")";
   write_design_file((dir / "best_design.json").string(), described);
   write_evolution_figures(e, history_path.string(), options.out_dir);
   return result;

@@ -26,8 +26,9 @@ std::string str(double v) {
 }  // namespace
 
 const std::vector<std::string>& known_gene_names() {
-  static const std::vector<std::string> names = {"youngs_modulus_gpa", "length_cm",    "height_cm", "thickness_mm",
-                                                 "frequency_hz",       "amplitude_deg", "bias_deg"};
+  static const std::vector<std::string> names = {
+      "youngs_modulus_gpa", "length_cm",     "height_cm", "thickness_mm",
+      "frequency_hz",       "amplitude_deg", "bias_deg"};
   return names;
 }
 
@@ -36,33 +37,41 @@ void validate(const ExperimentDef& e) {
   if (e.algorithm == AlgorithmKind::kHillClimber && (e.evaluations < 1 || e.evaluations > 10000000))
     reject("evaluations", std::to_string(e.evaluations), "1 .. 10000000");
   if (e.algorithm == AlgorithmKind::kGenetic) {
-    if (e.population < 2 || e.population > 100000) reject("population", std::to_string(e.population), "2 .. 100000");
+    if (e.population < 2 || e.population > 100000)
+      reject("population", std::to_string(e.population), "2 .. 100000");
     if (e.generations < 0 || e.generations > 100000)
       reject("generations", std::to_string(e.generations), "0 .. 100000");
     if (e.tournament_size < 1 || e.tournament_size > e.population)
       reject("tournament_size", std::to_string(e.tournament_size), "1 .. population");
   }
-  if (!(e.elite_fraction >= 0 && e.elite_fraction < 1)) reject("elite_fraction", str(e.elite_fraction), "0 .. <1");
-  if (!(e.crossover_rate >= 0 && e.crossover_rate <= 1)) reject("crossover_rate", str(e.crossover_rate), "0 .. 1");
-  if (!(e.mutation_rate >= 0 && e.mutation_rate <= 1)) reject("mutation_rate", str(e.mutation_rate), "0 .. 1");
+  if (!(e.elite_fraction >= 0 && e.elite_fraction < 1))
+    reject("elite_fraction", str(e.elite_fraction), "0 .. <1");
+  if (!(e.crossover_rate >= 0 && e.crossover_rate <= 1))
+    reject("crossover_rate", str(e.crossover_rate), "0 .. 1");
+  if (!(e.mutation_rate >= 0 && e.mutation_rate <= 1))
+    reject("mutation_rate", str(e.mutation_rate), "0 .. 1");
   if (e.genes.empty()) throw InputError("genes: [] is empty (expected at least one gene)");
   const auto& known = known_gene_names();
   for (std::size_t i = 0; i < e.genes.size(); ++i) {
     const GeneDef& g = e.genes[i];
     const std::string field = "genes[" + std::to_string(i) + "]";
     if (std::find(known.begin(), known.end(), g.name) == known.end())
-      throw InputError(field + ".name: '" + g.name + "' is not a gene (expected one of: youngs_modulus_gpa, "
+      throw InputError(field + ".name: '" + g.name +
+                       "' is not a gene (expected one of: youngs_modulus_gpa, "
                        "length_cm, height_cm, thickness_mm, frequency_hz, amplitude_deg, bias_deg)");
     for (std::size_t j = 0; j < i; ++j)
       if (e.genes[j].name == g.name) throw InputError(field + ".name: '" + g.name + "' appears twice");
     if (!(g.min < g.max)) reject(field + ".max", str(g.max), "> min (" + str(g.min) + ")");
     if (!(g.mutation_variance >= 0)) reject(field + ".mutation_variance", str(g.mutation_variance), ">= 0");
   }
-  const bool has_length = std::any_of(e.genes.begin(), e.genes.end(), [](auto& g) { return g.name == "length_cm"; });
-  const bool has_height = std::any_of(e.genes.begin(), e.genes.end(), [](auto& g) { return g.name == "height_cm"; });
+  const bool has_length =
+      std::any_of(e.genes.begin(), e.genes.end(), [](auto& g) { return g.name == "length_cm"; });
+  const bool has_height =
+      std::any_of(e.genes.begin(), e.genes.end(), [](auto& g) { return g.name == "height_cm"; });
   if (e.fixed_area_m2 < 0) reject("fixed_area_cm2", str(e.fixed_area_m2 * 1e4), ">= 0");
   if (e.fixed_area_m2 > 0 && !has_length)
-    throw InputError("fixed_area_cm2: " + str(e.fixed_area_m2 * 1e4) + " needs a length_cm gene (expected one)");
+    throw InputError("fixed_area_cm2: " + str(e.fixed_area_m2 * 1e4) +
+                     " needs a length_cm gene (expected one)");
   if (e.fixed_area_m2 > 0 && has_height)
     throw InputError("fixed_area_cm2: set together with a height_cm gene (expected one or the other)");
   validate(e.design);
@@ -75,14 +84,19 @@ ExperimentDef experiment_from_json(const nlohmann::json& document, const std::st
   r.string("description", e.description);
   std::string text;
   if (r.string("algorithm", text)) {
-    if (text == "hill_climber") e.algorithm = AlgorithmKind::kHillClimber;
-    else if (text == "genetic") e.algorithm = AlgorithmKind::kGenetic;
-    else throw InputError(r.field("algorithm") + ": '" + text + "' is not known (expected hill_climber or genetic)");
+    if (text == "hill_climber")
+      e.algorithm = AlgorithmKind::kHillClimber;
+    else if (text == "genetic")
+      e.algorithm = AlgorithmKind::kGenetic;
+    else
+      throw InputError(r.field("algorithm") + ": '" + text +
+                       "' is not known (expected hill_climber or genetic)");
   }
   r.integer("runs", e.runs);
   long long seed = 1;
   if (r.integer("seed", seed)) {
-    if (seed < 0) throw InputError(r.field("seed") + ": " + std::to_string(seed) + " is out of range (expected >= 0)");
+    if (seed < 0)
+      throw InputError(r.field("seed") + ": " + std::to_string(seed) + " is out of range (expected >= 0)");
     e.seed = static_cast<std::uint64_t>(seed);
   }
   r.integer("evaluations", e.evaluations);
@@ -93,17 +107,25 @@ ExperimentDef experiment_from_json(const nlohmann::json& document, const std::st
   r.number("crossover_rate", e.crossover_rate);
   r.number("mutation_rate", e.mutation_rate);
   if (r.string("bounds_rule", text)) {
-    if (text == "reflect") e.bounds_rule = BoundsRule::kReflect;
-    else if (text == "clamp") e.bounds_rule = BoundsRule::kClamp;
-    else throw InputError(r.field("bounds_rule") + ": '" + text + "' is not known (expected reflect or clamp)");
+    if (text == "reflect")
+      e.bounds_rule = BoundsRule::kReflect;
+    else if (text == "clamp")
+      e.bounds_rule = BoundsRule::kClamp;
+    else
+      throw InputError(r.field("bounds_rule") + ": '" + text + "' is not known (expected reflect or clamp)");
   }
   if (r.string("fitness", text)) {
-    if (text == "mean_speed") e.fitness = FitnessKind::kMeanSpeed;
-    else if (text == "steady_speed") e.fitness = FitnessKind::kSteadySpeed;
-    else throw InputError(r.field("fitness") + ": '" + text + "' is not known (expected mean_speed or steady_speed)");
+    if (text == "mean_speed")
+      e.fitness = FitnessKind::kMeanSpeed;
+    else if (text == "steady_speed")
+      e.fitness = FitnessKind::kSteadySpeed;
+    else
+      throw InputError(r.field("fitness") + ": '" + text +
+                       "' is not known (expected mean_speed or steady_speed)");
   }
   if (const nlohmann::json* genes = r.child("genes")) {
-    if (!genes->is_array()) throw InputError(r.field("genes") + ": is not an array (expected [ {...}, ... ])");
+    if (!genes->is_array())
+      throw InputError(r.field("genes") + ": is not an array (expected [ {...}, ... ])");
     for (std::size_t i = 0; i < genes->size(); ++i) {
       JsonObjectReader g((*genes)[i], r.field("genes[" + std::to_string(i) + "]"));
       GeneDef def;
@@ -161,7 +183,8 @@ nlohmann::json experiment_to_json(const ExperimentDef& e) {
   j["fitness"] = e.fitness == FitnessKind::kMeanSpeed ? "mean_speed" : "steady_speed";
   j["genes"] = nlohmann::json::array();
   for (const auto& g : e.genes)
-    j["genes"].push_back({{"name", g.name}, {"min", g.min}, {"max", g.max}, {"mutation_variance", g.mutation_variance}});
+    j["genes"].push_back(
+        {{"name", g.name}, {"min", g.min}, {"max", g.max}, {"mutation_variance", g.mutation_variance}});
   if (e.fixed_area_m2 > 0) j["fixed_area_cm2"] = e.fixed_area_m2 * 1e4;
   j["design"] = design_to_json(e.design);
   return j;
@@ -173,13 +196,20 @@ FinDesign apply_genes(const ExperimentDef& e, const Genes& genes) {
   for (std::size_t i = 0; i < e.genes.size(); ++i) {
     const std::string& n = e.genes[i].name;
     const double v = genes[i];
-    if (n == "youngs_modulus_gpa") d.fin.youngs_modulus_pa = v * 1e9;
-    else if (n == "length_cm") d.fin.length_m = v * 1e-2;
-    else if (n == "height_cm") d.fin.height_m = v * 1e-2;
-    else if (n == "thickness_mm") d.fin.thickness_m = v * 1e-3;
-    else if (n == "frequency_hz") d.gait.frequency_hz = v;
-    else if (n == "amplitude_deg") d.gait.amplitude_rad = v * kDeg;
-    else if (n == "bias_deg") d.gait.bias_rad = v * kDeg;
+    if (n == "youngs_modulus_gpa")
+      d.fin.youngs_modulus_pa = v * 1e9;
+    else if (n == "length_cm")
+      d.fin.length_m = v * 1e-2;
+    else if (n == "height_cm")
+      d.fin.height_m = v * 1e-2;
+    else if (n == "thickness_mm")
+      d.fin.thickness_m = v * 1e-3;
+    else if (n == "frequency_hz")
+      d.gait.frequency_hz = v;
+    else if (n == "amplitude_deg")
+      d.gait.amplitude_rad = v * kDeg;
+    else if (n == "bias_deg")
+      d.gait.bias_rad = v * kDeg;
   }
   if (e.fixed_area_m2 > 0 && d.fin.length_m > 0) d.fin.height_m = e.fixed_area_m2 / d.fin.length_m;
   return d;
@@ -225,7 +255,8 @@ std::unique_ptr<Algorithm> make_algorithm(const ExperimentDef& e, int run) {
 long planned_evaluations(const ExperimentDef& e) {
   if (e.algorithm == AlgorithmKind::kHillClimber) return static_cast<long>(e.runs) * e.evaluations;
   const long elites = elite_count(e.elite_fraction, e.population);
-  return static_cast<long>(e.runs) * (e.population + static_cast<long>(e.generations) * (e.population - elites));
+  return static_cast<long>(e.runs) *
+         (e.population + static_cast<long>(e.generations) * (e.population - elites));
 }
 
 }  // namespace finforge

@@ -34,7 +34,8 @@ void validate(const FinDesign& d) {
   require_positive("fin.thickness_mm", d.fin.thickness_m, 1000.0);
   require_positive("fin.youngs_modulus_gpa", d.fin.youngs_modulus_pa, 1e-9);
   require_positive("fin.density_kg_m3", d.fin.density_kg_m3);
-  if (d.fin.segments < 1 || d.fin.segments > 50) reject("fin.segments", d.fin.segments, "an integer in 1..50");
+  if (d.fin.segments < 1 || d.fin.segments > 50)
+    reject("fin.segments", d.fin.segments, "an integer in 1..50");
   if (!(d.fin.damping_time_s >= 0.0) || d.fin.damping_time_s > 1.0)
     reject("fin.damping_time_ms", d.fin.damping_time_s * 1000.0, "0 .. 1000 ms");
 
@@ -42,7 +43,8 @@ void validate(const FinDesign& d) {
   if (d.gait.frequency_hz > 20.0) reject("gait.frequency_hz", d.gait.frequency_hz, "<= 20 Hz");
   if (!(d.gait.amplitude_rad >= 0.0) || d.gait.amplitude_rad * kDeg > 80.0)
     reject("gait.amplitude_deg", d.gait.amplitude_rad * kDeg, "0 .. 80 deg");
-  if (!(std::abs(d.gait.bias_rad) * kDeg <= 45.0)) reject("gait.bias_deg", d.gait.bias_rad * kDeg, "-45 .. 45 deg");
+  if (!(std::abs(d.gait.bias_rad) * kDeg <= 45.0))
+    reject("gait.bias_deg", d.gait.bias_rad * kDeg, "-45 .. 45 deg");
   require_positive("gait.servo_torque_limit_n_m", d.gait.servo_torque_limit_n_m);
   require_positive("gait.servo_gain_1_s", d.gait.servo_gain_1_s);
   if (!(d.gait.start_ramp_cycles >= 0.0) || d.gait.start_ramp_cycles > 10.0)

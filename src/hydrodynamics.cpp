@@ -13,8 +13,9 @@ Vec2 reactive_force(double added_mass_kg, const Vec2& velocity, const Vec2& acce
          added_mass_kg * angular_velocity * (v_par * n + v_perp * tangent);
 }
 
-Vec2 reactive_force_explicit_part(double added_mass_kg, const Vec2& velocity, const Vec2& previous_acceleration,
-                                  const Vec2& tangent, double angular_velocity) {
+Vec2 reactive_force_explicit_part(double added_mass_kg, const Vec2& velocity,
+                                  const Vec2& previous_acceleration, const Vec2& tangent,
+                                  double angular_velocity) {
   return reactive_force(added_mass_kg, velocity, previous_acceleration, tangent, angular_velocity) +
          added_mass_kg * previous_acceleration;
 }

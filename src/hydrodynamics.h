@@ -11,7 +11,9 @@ namespace finforge::hydro {
 using Vec2 = Eigen::Vector2d;
 
 // n = e_z x t: the fin normal, t rotated by +90 degrees.
-inline Vec2 normal_of(const Vec2& t) { return Vec2(-t.y(), t.x()); }
+inline Vec2 normal_of(const Vec2& t) {
+  return Vec2(-t.y(), t.x());
+}
 
 // The reactive force on a segment of added mass M = m l, lumped at its centre (the paper's Eq. 1):
 //   f = -M d/dt(v_perp n) = -M (a.n) n + M w (v_par n + v_perp t)
@@ -24,8 +26,9 @@ Vec2 reactive_force(double added_mass_kg, const Vec2& velocity, const Vec2& acce
 //   M (a_prev.t) t + M w (v_par n + v_perp t)
 // a_prev is the acceleration of the previous step; its coefficient M / (m_plate + M) < 1 keeps the lag
 // stable, where applying all of f explicitly diverges (the added mass is ~17x the plate's mass).
-Vec2 reactive_force_explicit_part(double added_mass_kg, const Vec2& velocity, const Vec2& previous_acceleration,
-                                  const Vec2& tangent, double angular_velocity);
+Vec2 reactive_force_explicit_part(double added_mass_kg, const Vec2& velocity,
+                                  const Vec2& previous_acceleration, const Vec2& tangent,
+                                  double angular_velocity);
 
 // The trailing-edge force (the paper's Eq. 2 with the first term along t, facts.md section 1):
 //   F_L = -1/2 m v_perp^2 t + m v_perp v_par n, evaluated with the tip's velocity.

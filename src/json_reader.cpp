@@ -1,12 +1,13 @@
 #include "json_reader.h"
 
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <system_error>
-#include <unistd.h>
 
 namespace finforge {
 
@@ -45,7 +46,8 @@ bool JsonObjectReader::integer(const std::string& key, int& out) {
   long long wide = 0;
   if (!integer(key, wide)) return false;
   if (wide < -2147483647LL || wide > 2147483647LL)
-    throw InputError(field(key) + ": " + std::to_string(wide) + " is out of range (expected a 32-bit integer)");
+    throw InputError(field(key) + ": " + std::to_string(wide) +
+                     " is out of range (expected a 32-bit integer)");
   out = static_cast<int>(wide);
   return true;
 }
@@ -80,7 +82,8 @@ nlohmann::json parse_json_text(const std::string& text, const std::string& sourc
   try {
     return nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(source + ": malformed JSON at byte " + std::to_string(e.byte) + " (expected valid JSON)");
+    throw InputError(source + ": malformed JSON at byte " + std::to_string(e.byte) +
+                     " (expected valid JSON)");
   }
 }
 

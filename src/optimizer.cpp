@@ -23,9 +23,13 @@ double bring_into_bounds(double value, const GeneBounds& b, BoundsRule rule) {
   return std::clamp(value, b.lower, b.upper);
 }
 
-double SeededEngine::uniform() { return static_cast<double>(engine_() >> 11) * 0x1.0p-53; }
+double SeededEngine::uniform() {
+  return static_cast<double>(engine_() >> 11) * 0x1.0p-53;
+}
 
-double SeededEngine::uniform(double lower, double upper) { return lower + (upper - lower) * uniform(); }
+double SeededEngine::uniform(double lower, double upper) {
+  return lower + (upper - lower) * uniform();
+}
 
 double SeededEngine::normal() {
   const double u1 = 1.0 - uniform();  // (0, 1]
@@ -109,7 +113,8 @@ std::size_t GeneticAlgorithm::tournament(const Population& current) {
   return best;
 }
 
-std::vector<Genes> GeneticAlgorithm::propose(const Population& current, const std::vector<GeneBounds>& bounds) {
+std::vector<Genes> GeneticAlgorithm::propose(const Population& current,
+                                             const std::vector<GeneBounds>& bounds) {
   const int children = params_.population - elite_count(params_.elite_fraction, params_.population);
   std::vector<Genes> out;
   out.reserve(children);

@@ -43,7 +43,7 @@ struct Individual {
 
 struct Population {
   std::vector<Individual> members;
-  int generation = 0;  // completed generations (hill climber: completed steps)
+  int generation = 0;              // completed generations (hill climber: completed steps)
   std::size_t best_index() const;  // members must not be empty
 };
 
@@ -58,10 +58,10 @@ double bring_into_bounds(double value, const GeneBounds& bounds, BoundsRule rule
 class SeededEngine {
  public:
   explicit SeededEngine(std::uint64_t seed) : engine_(seed) {}
-  double uniform();                          // [0, 1)
+  double uniform();  // [0, 1)
   double uniform(double lower, double upper);
-  double normal();                           // standard normal, Box-Muller, no cached second value
-  std::size_t index(std::size_t count);      // uniform in [0, count)
+  double normal();                       // standard normal, Box-Muller, no cached second value
+  std::size_t index(std::size_t count);  // uniform in [0, count)
   std::string state() const;
   void set_state(const std::string& state);
 
@@ -91,7 +91,7 @@ class Algorithm {
 };
 
 struct HillClimberParams {
-  int evaluations = 100;            // per run, the first (random) one included; >= 1
+  int evaluations = 100;              // per run, the first (random) one included; >= 1
   std::vector<double> step_variance;  // Gaussian step variance per gene, in gene units squared
   BoundsRule bounds_rule = BoundsRule::kReflect;
 };
@@ -111,12 +111,12 @@ class HillClimber : public Algorithm {
 };
 
 struct GeneticParams {
-  int population = 125;               // >= 2
-  int generations = 100;              // after the initial population; >= 0
-  int tournament_size = 3;            // >= 1
-  double elite_fraction = 0.1;        // copied unchanged, 0 .. 1 (at least one elite when > 0)
-  double crossover_rate = 0.0;        // chance of single-point crossover per child, 0 .. 1
-  double mutation_rate = 1.0;         // chance that a gene is mutated, 0 .. 1
+  int population = 125;                   // >= 2
+  int generations = 100;                  // after the initial population; >= 0
+  int tournament_size = 3;                // >= 1
+  double elite_fraction = 0.1;            // copied unchanged, 0 .. 1 (at least one elite when > 0)
+  double crossover_rate = 0.0;            // chance of single-point crossover per child, 0 .. 1
+  double mutation_rate = 1.0;             // chance that a gene is mutated, 0 .. 1
   std::vector<double> mutation_variance;  // Gaussian mutation variance per gene, gene units squared
   BoundsRule bounds_rule = BoundsRule::kReflect;
 };

@@ -31,14 +31,18 @@ struct ThreadingDeleter {
   void operator()(dxThreadingImplementation* t) const { dThreadingFreeImplementation(t); }
 };
 
-Vec2 xy(const dReal* v) { return Vec2(v[0], v[1]); }
+Vec2 xy(const dReal* v) {
+  return Vec2(v[0], v[1]);
+}
 
 double yaw_of(dBodyID b) {
   const dReal* r = dBodyGetRotation(b);  // row-major 3x4
   return std::atan2(r[4], r[0]);
 }
 
-double wrap_angle(double a) { return std::remainder(a, 2.0 * kPi); }
+double wrap_angle(double a) {
+  return std::remainder(a, 2.0 * kPi);
+}
 
 // Removes the round-off that would otherwise carry the bodies out of the plane (ODE's plane-2D joint
 // does not correct rotational drift): z = 0, pure yaw, in-plane velocities.
@@ -97,7 +101,8 @@ FishModel make_model(const FinDesign& design) {
   m.added_mass_per_length = added_mass_per_length(fin, design.water);
   m.segment_added_mass_kg = m.added_mass_per_length * m.segment_length_m;
   const double ls = m.segment_length_m;
-  m.segment_yaw_inertia_kg_m2 = m.segment_plate_mass_kg * (ls * ls + fin.thickness_m * fin.thickness_m) / 12.0;
+  m.segment_yaw_inertia_kg_m2 =
+      m.segment_plate_mass_kg * (ls * ls + fin.thickness_m * fin.thickness_m) / 12.0;
   if (design.simulation.hydro_distribution == HydroDistribution::kDistributed) {
     // integral of m s^2 ds over the segment: the rotational added inertia that lumping leaves out
     m.segment_yaw_inertia_kg_m2 += m.segment_added_mass_kg * ls * ls / 12.0;
@@ -259,8 +264,8 @@ SimulationResult simulate(const FishModel& model, const SimulationOptions& optio
         const Vec2 tip_v = v + w * tip_offset * hydro::normal_of(tangent);
         const Vec2 ft = hydro::tip_force(model.added_mass_per_length, tip_v, tangent);
         const dReal* p = dBodyGetPosition(s);
-        dBodyAddForceAtPos(s, ft.x(), ft.y(), 0, p[0] + tip_offset * tangent.x(), p[1] + tip_offset * tangent.y(),
-                           0);
+        dBodyAddForceAtPos(s, ft.x(), ft.y(), 0, p[0] + tip_offset * tangent.x(),
+                           p[1] + tip_offset * tangent.y(), 0);
       }
     }
 
@@ -271,9 +276,9 @@ SimulationResult simulate(const FishModel& model, const SimulationOptions& optio
       const Vec2 ey(-ex.y(), ex.x());
       const Vec2 v = xy(dBodyGetLinearVel(body));
       const Vec2 local_v(v.dot(ex), v.dot(ey));
-      const Vec2 drag_local = hydro::body_drag_force(local_v, d.water.density_kg_m3, d.body.surge_drag_coefficient,
-                                                     d.body.wetted_area_m2, d.body.sway_drag_coefficient,
-                                                     d.body.lateral_area_m2);
+      const Vec2 drag_local =
+          hydro::body_drag_force(local_v, d.water.density_kg_m3, d.body.surge_drag_coefficient,
+                                 d.body.wetted_area_m2, d.body.sway_drag_coefficient, d.body.lateral_area_m2);
       const Vec2 a_prev = step == 0 ? Vec2::Zero() : Vec2((v - previous_body_velocity) / dt);
       previous_body_velocity = v;
       const Vec2 f = drag_local.x() * ex + drag_local.y() * ey -
@@ -306,8 +311,9 @@ SimulationResult simulate(const FishModel& model, const SimulationOptions& optio
     }
     for (int i = 1; i < n_seg; ++i) {
       if (std::abs(joint_angle[i]) > kMaxJointAngle_rad)
-        return fail(describe("fin folded back on itself: passive joint angle", joint_angle[i] * 180.0 / kPi, "deg"),
-                    step + 1);
+        return fail(
+            describe("fin folded back on itself: passive joint angle", joint_angle[i] * 180.0 / kPi, "deg"),
+            step + 1);
     }
 
     const double yaw = yaws[0];

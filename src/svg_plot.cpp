@@ -11,10 +11,14 @@ namespace {
 std::string escape(const std::string& s) {
   std::string out;
   for (const char c : s) {
-    if (c == '<') out += "&lt;";
-    else if (c == '>') out += "&gt;";
-    else if (c == '&') out += "&amp;";
-    else out += c;
+    if (c == '<')
+      out += "&lt;";
+    else if (c == '>')
+      out += "&gt;";
+    else if (c == '&')
+      out += "&amp;";
+    else
+      out += c;
   }
   return out;
 }
@@ -56,10 +60,11 @@ std::string render_svg(const PlotSpec& spec) {
   std::ostringstream o;
   o.precision(5);
   o << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << spec.width << "\" height=\"" << spec.height
-    << "\" viewBox=\"0 0 " << spec.width << ' ' << spec.height << "\" font-family=\"sans-serif\" font-size=\"12\">\n";
+    << "\" viewBox=\"0 0 " << spec.width << ' ' << spec.height
+    << "\" font-family=\"sans-serif\" font-size=\"12\">\n";
   o << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
-  o << "<text x=\"" << spec.width / 2 << "\" y=\"22\" text-anchor=\"middle\" font-size=\"15\">" << escape(spec.title)
-    << "</text>\n";
+  o << "<text x=\"" << spec.width / 2 << "\" y=\"22\" text-anchor=\"middle\" font-size=\"15\">"
+    << escape(spec.title) << "</text>\n";
   o << "<rect x=\"" << left << "\" y=\"" << top << "\" width=\"" << w << "\" height=\"" << h
     << "\" fill=\"none\" stroke=\"#333\"/>\n";
   const double ys = nice_step(y_lo, y_hi, 6);
@@ -91,8 +96,8 @@ std::string render_svg(const PlotSpec& spec) {
     << escape(spec.y_label) << "</text>\n";
   for (const auto& s : spec.series) {
     if (s.line && s.x.size() > 1) {
-      o << "<polyline fill=\"none\" stroke=\"" << s.color << "\" stroke-width=\"2\" stroke-opacity=\"" << s.opacity
-        << "\" points=\"";
+      o << "<polyline fill=\"none\" stroke=\"" << s.color << "\" stroke-width=\"2\" stroke-opacity=\""
+        << s.opacity << "\" points=\"";
       for (std::size_t i = 0; i < s.x.size(); ++i)
         if (std::isfinite(s.y[i])) o << px(s.x[i]) << ',' << py(s.y[i]) << ' ';
       o << "\"/>\n";
@@ -100,8 +105,9 @@ std::string render_svg(const PlotSpec& spec) {
     for (std::size_t i = 0; i < s.x.size(); ++i) {
       if (!std::isfinite(s.y[i])) continue;
       if (i < s.y_error.size() && s.y_error[i] > 0)
-        o << "<line x1=\"" << px(s.x[i]) << "\" x2=\"" << px(s.x[i]) << "\" y1=\"" << py(s.y[i] - s.y_error[i])
-          << "\" y2=\"" << py(s.y[i] + s.y_error[i]) << "\" stroke=\"" << s.color << "\"/>\n";
+        o << "<line x1=\"" << px(s.x[i]) << "\" x2=\"" << px(s.x[i]) << "\" y1=\""
+          << py(s.y[i] - s.y_error[i]) << "\" y2=\"" << py(s.y[i] + s.y_error[i]) << "\" stroke=\"" << s.color
+          << "\"/>\n";
       if (s.marker_radius > 0)
         o << "<circle cx=\"" << px(s.x[i]) << "\" cy=\"" << py(s.y[i]) << "\" r=\"" << s.marker_radius
           << "\" fill=\"" << s.color << "\" fill-opacity=\"" << s.opacity << "\"/>\n";
@@ -110,8 +116,9 @@ std::string render_svg(const PlotSpec& spec) {
   double ly = top + 14;
   for (const auto& s : spec.series) {
     if (s.label.empty()) continue;
-    o << "<rect x=\"" << left + w - 170 << "\" y=\"" << ly - 9 << "\" width=\"12\" height=\"10\" fill=\"" << s.color
-      << "\"/><text x=\"" << left + w - 152 << "\" y=\"" << ly << "\">" << escape(s.label) << "</text>\n";
+    o << "<rect x=\"" << left + w - 170 << "\" y=\"" << ly - 9 << "\" width=\"12\" height=\"10\" fill=\""
+      << s.color << "\"/><text x=\"" << left + w - 152 << "\" y=\"" << ly << "\">" << escape(s.label)
+      << "</text>\n";
     ly += 16;
   }
   o << "</svg>\n";

@@ -12,7 +12,7 @@ struct PlotSeries {
   std::vector<double> x, y;
   std::vector<double> y_error;  // optional, half-widths: drawn as error bars
   std::string color = "#1f77b4";
-  bool line = true;      // false: markers only
+  bool line = true;          // false: markers only
   double marker_radius = 0;  // > 0: draw markers
   double opacity = 1.0;
 };

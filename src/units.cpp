@@ -48,13 +48,20 @@ std::string_view trim(std::string_view s) {
 
 const char* dimension_name(Dimension d) {
   switch (d) {
-    case Dimension::kPressure: return "a pressure";
-    case Dimension::kLength: return "a length";
-    case Dimension::kTime: return "a time";
-    case Dimension::kFrequency: return "a frequency";
-    case Dimension::kAngle: return "an angle";
-    case Dimension::kSpeed: return "a speed";
-    case Dimension::kTorque: return "a torque";
+    case Dimension::kPressure:
+      return "a pressure";
+    case Dimension::kLength:
+      return "a length";
+    case Dimension::kTime:
+      return "a time";
+    case Dimension::kFrequency:
+      return "a frequency";
+    case Dimension::kAngle:
+      return "an angle";
+    case Dimension::kSpeed:
+      return "a speed";
+    case Dimension::kTorque:
+      return "a torque";
   }
   return "a quantity";
 }
@@ -63,13 +70,20 @@ const char* dimension_name(Dimension d) {
 
 std::string accepted_units(Dimension dimension) {
   switch (dimension) {
-    case Dimension::kPressure: return join(kPressureUnits);
-    case Dimension::kLength: return join(kLengthUnits);
-    case Dimension::kTime: return join(kTimeUnits);
-    case Dimension::kFrequency: return join(kFrequencyUnits);
-    case Dimension::kAngle: return join(kAngleUnits);
-    case Dimension::kSpeed: return join(kSpeedUnits);
-    case Dimension::kTorque: return join(kTorqueUnits);
+    case Dimension::kPressure:
+      return join(kPressureUnits);
+    case Dimension::kLength:
+      return join(kLengthUnits);
+    case Dimension::kTime:
+      return join(kTimeUnits);
+    case Dimension::kFrequency:
+      return join(kFrequencyUnits);
+    case Dimension::kAngle:
+      return join(kAngleUnits);
+    case Dimension::kSpeed:
+      return join(kSpeedUnits);
+    case Dimension::kTorque:
+      return join(kTorqueUnits);
   }
   return {};
 }
@@ -77,25 +91,41 @@ std::string accepted_units(Dimension dimension) {
 double parse_quantity(std::string_view text, Dimension dimension, std::string_view field) {
   const std::string_view s = trim(text);
   const auto fail = [&](const std::string& why) -> double {
-    throw InputError(std::string(field) + ": '" + std::string(text) + "' is not " + dimension_name(dimension) +
-                     " (" + why + "; expected a number with one of: " + accepted_units(dimension) + ")");
+    throw InputError(std::string(field) + ": '" + std::string(text) + "' is not " +
+                     dimension_name(dimension) + " (" + why +
+                     "; expected a number with one of: " + accepted_units(dimension) + ")");
   };
   double value = 0.0;
   const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), value);
   if (ec != std::errc() || end == s.data()) return fail("no number");
   if (!std::isfinite(value)) return fail("not a finite number");
-  const std::string_view suffix = trim(std::string_view(end, static_cast<std::size_t>(s.data() + s.size() - end)));
+  const std::string_view suffix =
+      trim(std::string_view(end, static_cast<std::size_t>(s.data() + s.size() - end)));
   if (suffix.empty()) return fail("no unit");
 
   const UnitFactor* unit = nullptr;
   switch (dimension) {
-    case Dimension::kPressure: unit = find_unit(kPressureUnits, suffix); break;
-    case Dimension::kLength: unit = find_unit(kLengthUnits, suffix); break;
-    case Dimension::kTime: unit = find_unit(kTimeUnits, suffix); break;
-    case Dimension::kFrequency: unit = find_unit(kFrequencyUnits, suffix); break;
-    case Dimension::kAngle: unit = find_unit(kAngleUnits, suffix); break;
-    case Dimension::kSpeed: unit = find_unit(kSpeedUnits, suffix); break;
-    case Dimension::kTorque: unit = find_unit(kTorqueUnits, suffix); break;
+    case Dimension::kPressure:
+      unit = find_unit(kPressureUnits, suffix);
+      break;
+    case Dimension::kLength:
+      unit = find_unit(kLengthUnits, suffix);
+      break;
+    case Dimension::kTime:
+      unit = find_unit(kTimeUnits, suffix);
+      break;
+    case Dimension::kFrequency:
+      unit = find_unit(kFrequencyUnits, suffix);
+      break;
+    case Dimension::kAngle:
+      unit = find_unit(kAngleUnits, suffix);
+      break;
+    case Dimension::kSpeed:
+      unit = find_unit(kSpeedUnits, suffix);
+      break;
+    case Dimension::kTorque:
+      unit = find_unit(kTorqueUnits, suffix);
+      break;
   }
   if (unit == nullptr) return fail("unit '" + std::string(suffix) + "' does not fit");
   return value * unit->to_si;

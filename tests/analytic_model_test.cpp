@@ -19,7 +19,8 @@ TEST(AnchoredModel, RigidFinThrustAtRestMatchesTheTipFormula) {
   d.fin.segments = 1;
   d.gait.amplitude_rad = 0.05;
   const double tip_speed_amplitude = d.fin.length_m * d.gait.amplitude_rad * 2 * 3.14159265358979 * 0.9;
-  const double expected = 0.25 * added_mass_per_length(d.fin, d.water) * tip_speed_amplitude * tip_speed_amplitude;
+  const double expected =
+      0.25 * added_mass_per_length(d.fin, d.water) * tip_speed_amplitude * tip_speed_amplitude;
   EXPECT_NEAR(anchored_mean_thrust(d, 0.0), expected, 0.03 * expected);
 }
 
@@ -29,7 +30,8 @@ TEST(AnchoredModel, ThrustFallsWithStreamSpeedAndBalancesDrag) {
   EXPECT_GT(p.thrust_at_rest_n, 0.0);
   EXPECT_GT(p.speed_m_s, 0.005);
   EXPECT_LT(p.thrust_at_speed_n, p.thrust_at_rest_n);
-  const double drag = 0.5 * 1000 * d.body.surge_drag_coefficient * d.body.wetted_area_m2 * p.speed_m_s * p.speed_m_s;
+  const double drag =
+      0.5 * 1000 * d.body.surge_drag_coefficient * d.body.wetted_area_m2 * p.speed_m_s * p.speed_m_s;
   EXPECT_NEAR(p.thrust_at_speed_n, drag, 0.02 * drag);
 }
 

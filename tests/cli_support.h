@@ -24,7 +24,8 @@ struct CommandResult {
 inline CommandResult run_finforge(const std::string& args) {
   static int counter = 0;
   const auto dir = std::filesystem::temp_directory_path();
-  const auto err_path = dir / ("finforge_cli_err_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
+  const auto err_path =
+      dir / ("finforge_cli_err_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
   const std::string command = std::string(FINFORGE_BINARY) + " " + args + " 2>" + err_path.string();
   CommandResult r;
   FILE* pipe = ::popen(command.c_str(), "r");

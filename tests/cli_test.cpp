@@ -17,18 +17,20 @@ TEST(CliSimulate, JsonHasEveryDocumentedKey) {
   const auto r = run_finforge("simulate --json --duration 3s");
   ASSERT_EQ(r.status, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
-  for (const char* key : {"valid", "mean_speed_cm_s", "steady_speed_cm_s", "fin_stiffness_n_m", "lateral_drift_cm",
-                          "heading_change_deg", "peak_servo_torque_n_m", "mean_servo_power_w"})
+  for (const char* key :
+       {"valid", "mean_speed_cm_s", "steady_speed_cm_s", "fin_stiffness_n_m", "lateral_drift_cm",
+        "heading_change_deg", "peak_servo_torque_n_m", "mean_servo_power_w"})
     EXPECT_TRUE(j.contains(key)) << key;
   EXPECT_TRUE(j["valid"].get<bool>());
   EXPECT_GT(j["mean_speed_cm_s"].get<double>(), 0.0);
 }
 
 TEST(CliSimulate, FlagsOverrideTheDesignFile) {
-  const auto base = run_finforge("simulate " FINFORGE_SOURCE_DIR "/examples/paper_fin.json --json --duration 3s");
+  const auto base =
+      run_finforge("simulate " FINFORGE_SOURCE_DIR "/examples/paper_fin.json --json --duration 3s");
   ASSERT_EQ(base.status, 0) << base.err;
-  const auto stiff =
-      run_finforge("simulate " FINFORGE_SOURCE_DIR "/examples/paper_fin.json --json --duration 3s --modulus 7.6GPa");
+  const auto stiff = run_finforge("simulate " FINFORGE_SOURCE_DIR
+                                  "/examples/paper_fin.json --json --duration 3s --modulus 7.6GPa");
   ASSERT_EQ(stiff.status, 0) << stiff.err;
   const double k_base = nlohmann::json::parse(base.out)["fin_stiffness_n_m"].get<double>();
   const double k_stiff = nlohmann::json::parse(stiff.out)["fin_stiffness_n_m"].get<double>();
@@ -52,7 +54,9 @@ struct BadInput {
   const char* names;  // what the one-line error must mention
 };
 
-void PrintTo(const BadInput& b, std::ostream* os) { *os << b.args; }
+void PrintTo(const BadInput& b, std::ostream* os) {
+  *os << b.args;
+}
 
 class CliBadInput : public testing::TestWithParam<BadInput> {};
 
@@ -69,26 +73,28 @@ TEST_P(CliBadInput, OneLineErrorExitTwoNothingWritten) {
 
 INSTANTIATE_TEST_SUITE_P(
     EveryKind, CliBadInput,
-    testing::Values(BadInput{"--modulus -1GPa", "fin.youngs_modulus_gpa: -1"}, BadInput{"--modulus 0GPa", "youngs_modulus"},
-                    BadInput{"--modulus 8cm", "--modulus: '8cm' is not a pressure"},
-                    BadInput{"--length -3cm", "fin.length_cm: -3"}, BadInput{"--height 0mm", "fin.height_cm"},
-                    BadInput{"--thickness 0mm", "fin.thickness_mm"}, BadInput{"--segments 0", "fin.segments: 0"},
-                    BadInput{"--segments 51", "fin.segments: 51"},
-                    BadInput{"--segments three", "--segments: 'three'"}, BadInput{"--dt 0ms", "simulation.time_step_ms: 0"},
-                    BadInput{"--dt 25ms", "simulation.time_step_ms: 25"},
-                    BadInput{"--duration 0s", "simulation.duration_s: 0"}, BadInput{"--dt 3Hz", "--dt"},
-                    BadInput{"--frequency 1s", "--frequency"}, BadInput{"--amplitude 15", "no unit"},
-                    BadInput{"--hydro cfd", "--hydro: 'cfd'"},
-                    BadInput{FINFORGE_SOURCE_DIR "/tests/data/malformed.json", "malformed JSON"},
-                    BadInput{FINFORGE_SOURCE_DIR "/tests/data/unknown_key.json", "fin.lenght_cm: unknown key"},
-                    BadInput{"/nonexistent/design.json", "cannot be read"}));
+    testing::Values(
+        BadInput{"--modulus -1GPa", "fin.youngs_modulus_gpa: -1"},
+        BadInput{"--modulus 0GPa", "youngs_modulus"},
+        BadInput{"--modulus 8cm", "--modulus: '8cm' is not a pressure"},
+        BadInput{"--length -3cm", "fin.length_cm: -3"}, BadInput{"--height 0mm", "fin.height_cm"},
+        BadInput{"--thickness 0mm", "fin.thickness_mm"}, BadInput{"--segments 0", "fin.segments: 0"},
+        BadInput{"--segments 51", "fin.segments: 51"}, BadInput{"--segments three", "--segments: 'three'"},
+        BadInput{"--dt 0ms", "simulation.time_step_ms: 0"},
+        BadInput{"--dt 25ms", "simulation.time_step_ms: 25"},
+        BadInput{"--duration 0s", "simulation.duration_s: 0"}, BadInput{"--dt 3Hz", "--dt"},
+        BadInput{"--frequency 1s", "--frequency"}, BadInput{"--amplitude 15", "no unit"},
+        BadInput{"--hydro cfd", "--hydro: 'cfd'"},
+        BadInput{FINFORGE_SOURCE_DIR "/tests/data/malformed.json", "malformed JSON"},
+        BadInput{FINFORGE_SOURCE_DIR "/tests/data/unknown_key.json", "fin.lenght_cm: unknown key"},
+        BadInput{"/nonexistent/design.json", "cannot be read"}));
 
 TEST(CliHelp, ShowsEveryOptionWithItsDefaultAndUnit) {
   const auto r = run_finforge("simulate --help");
   EXPECT_EQ(r.status, 0);
-  for (const char* text : {"--modulus", "1.9GPa", "--length", "8cm", "--thickness", "1mm", "--segments",
-                           "--frequency", "0.9Hz", "--amplitude", "15deg", "--bias", "--duration", "10s", "--dt",
-                           "4ms", "--json", "--trajectory"})
+  for (const char* text :
+       {"--modulus", "1.9GPa", "--length", "8cm", "--thickness", "1mm", "--segments", "--frequency", "0.9Hz",
+        "--amplitude", "15deg", "--bias", "--duration", "10s", "--dt", "4ms", "--json", "--trajectory"})
     EXPECT_NE(r.out.find(text), std::string::npos) << text;
 }
 

@@ -1,13 +1,12 @@
-#include "evolution_runner.h"
-
 #include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <filesystem>
 
-#include "test_files.h"
 #include "design_io.h"
+#include "evolution_runner.h"
 #include "simulation.h"
+#include "test_files.h"
 #include "units.h"
 
 namespace finforge {
@@ -39,7 +38,8 @@ EvolutionOptions options(const std::filesystem::path& dir, int threads) {
 }
 
 std::string outputs(const std::filesystem::path& dir) {
-  return read_text(dir / "history.csv") + read_text(dir / "results.json") + read_text(dir / "best_design.json");
+  return read_text(dir / "history.csv") + read_text(dir / "results.json") +
+         read_text(dir / "best_design.json");
 }
 
 TEST(Evolution, IdenticalForAnyThreadCount) {
@@ -98,10 +98,12 @@ TEST(Evolution, WritesEveryOutputConsistently) {
   const double length_cm = results["best"]["genes"]["length_cm"].get<double>();
   EXPECT_NEAR(d.fin.length_m * 100, length_cm, 1e-9);
   EXPECT_NEAR(d.fin.height_m * d.fin.length_m, 20e-4, 1e-12);
-  EXPECT_NEAR(d.fin.youngs_modulus_pa * 1e-9, results["best"]["genes"]["youngs_modulus_gpa"].get<double>(), 1e-9);
+  EXPECT_NEAR(d.fin.youngs_modulus_pa * 1e-9, results["best"]["genes"]["youngs_modulus_gpa"].get<double>(),
+              1e-9);
   // history: header + one row per evaluation; the best fitness appears in it.
   const std::string history = read_text(dir / "history.csv");
-  EXPECT_EQ(history.rfind("run,generation,individual,youngs_modulus_gpa,length_cm,fitness_cm_s,valid\n", 0), 0u);
+  EXPECT_EQ(history.rfind("run,generation,individual,youngs_modulus_gpa,length_cm,fitness_cm_s,valid\n", 0),
+            0u);
   EXPECT_EQ(std::count(history.begin(), history.end(), '\n'), 1 + r.evaluations);
   for (const char* f : {"convergence.svg", "landscape_youngs_modulus_gpa.svg", "landscape_length_cm.svg"})
     EXPECT_NE(read_text(dir / f).find("<svg"), std::string::npos) << f;
@@ -117,12 +119,15 @@ TEST(Experiment, RejectsBadFilesNamingTheField) {
   EXPECT_THROW(bad(R"({"genes": []})"), InputError);
   EXPECT_THROW(bad(R"({"genes": [{"name": "colour", "min": 0, "max": 1}]})"), InputError);
   EXPECT_THROW(bad(R"({"genes": [{"name": "length_cm", "min": 5, "max": 4}]})"), InputError);
-  EXPECT_THROW(bad(R"({"population": 1, "genes": [{"name": "length_cm", "min": 4, "max": 14}]})"), InputError);
+  EXPECT_THROW(bad(R"({"population": 1, "genes": [{"name": "length_cm", "min": 4, "max": 14}]})"),
+               InputError);
   EXPECT_THROW(bad(R"({"algorithm": "annealing", "genes": [{"name": "length_cm", "min": 4, "max": 14}]})"),
                InputError);
-  EXPECT_THROW(bad(R"({"popluation": 10, "genes": [{"name": "length_cm", "min": 4, "max": 14}]})"), InputError);
-  EXPECT_THROW(bad(R"({"fixed_area_cm2": 20, "genes": [{"name": "youngs_modulus_gpa", "min": 0, "max": 5}]})"),
+  EXPECT_THROW(bad(R"({"popluation": 10, "genes": [{"name": "length_cm", "min": 4, "max": 14}]})"),
                InputError);
+  EXPECT_THROW(
+      bad(R"({"fixed_area_cm2": 20, "genes": [{"name": "youngs_modulus_gpa", "min": 0, "max": 5}]})"),
+      InputError);
   try {
     bad(R"({"genes": [{"name": "length_cm", "min": 4, "max": 14, "step": 1}]})");
     FAIL();

@@ -106,14 +106,16 @@ TEST(DesignFile, RejectsUnknownKeysAtAnyLevel) {
   try {
     design_from_json(nlohmann::json::parse(R"({"fin": {"lenght_cm": 8}})"), "d.json");
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("d.json: fin.lenght_cm: unknown key"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("d.json: fin.lenght_cm: unknown key"), std::string::npos)
+        << e.what();
   }
 }
 
 TEST(DesignFile, RejectsWrongTypesAndBadValues) {
   EXPECT_THROW(design_from_json(nlohmann::json::parse(R"({"fin": {"length_cm": "8"}})"), "t"), InputError);
   EXPECT_THROW(design_from_json(nlohmann::json::parse(R"({"fin": {"segments": 2.5}})"), "t"), InputError);
-  EXPECT_THROW(design_from_json(nlohmann::json::parse(R"({"fin": {"youngs_modulus_gpa": -1}})"), "t"), InputError);
+  EXPECT_THROW(design_from_json(nlohmann::json::parse(R"({"fin": {"youngs_modulus_gpa": -1}})"), "t"),
+               InputError);
   EXPECT_THROW(design_from_json(nlohmann::json::parse(R"({"simulation": {"hydro_forces": "cfd"}})"), "t"),
                InputError);
   EXPECT_THROW(design_from_json(nlohmann::json::parse(R"([1, 2])"), "t"), InputError);

@@ -29,7 +29,8 @@ TEST_P(StabilityCorner, StaysFiniteAndPhysical) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Corners, StabilityCorner,
-                         testing::Combine(testing::Values(1, 2, 10, 50), testing::Values(0.1e6, 1e6, 1.9e9, 50e9),
+                         testing::Combine(testing::Values(1, 2, 10, 50),
+                                          testing::Values(0.1e6, 1e6, 1.9e9, 50e9),
                                           testing::Values(1e-4, 5e-3)));
 
 TEST(Stability, DistributedForcesAreStableOnTheLongChain) {

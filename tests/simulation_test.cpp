@@ -13,7 +13,9 @@ namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-SimulationResult run(const FinDesign& d) { return simulate(make_model(d)); }
+SimulationResult run(const FinDesign& d) {
+  return simulate(make_model(d));
+}
 
 TEST(Simulate, ZeroAmplitudeFishDoesNotMove) {
   FinDesign d;
@@ -29,7 +31,7 @@ TEST(Simulate, ZeroAmplitudeFishDoesNotMove) {
 TEST(Simulate, SymmetricGaitSwimsForwardAndStraight) {
   const SimulationResult r = run(FinDesign{});
   ASSERT_TRUE(r.valid) << r.error;
-  EXPECT_GT(r.mean_speed_m_s, 0.002);  // a few mm/s at least
+  EXPECT_GT(r.mean_speed_m_s, 0.002);               // a few mm/s at least
   EXPECT_GT(r.steady_speed_m_s, r.mean_speed_m_s);  // it starts from rest
   const double distance = r.mean_speed_m_s * FinDesign{}.simulation.duration_s;
   EXPECT_LT(std::abs(r.lateral_drift_m), 0.05 * distance);
@@ -102,7 +104,8 @@ TEST(Simulate, ServoTracksTheCommandedSinusoid) {
     double* max_error;
     void on_frame(const FrameView& f) override {
       if (f.time_s < 1.2) return;  // past the soft start
-      const double target = d->gait.amplitude_rad * std::sin(2 * std::numbers::pi * d->gait.frequency_hz * f.time_s);
+      const double target =
+          d->gait.amplitude_rad * std::sin(2 * std::numbers::pi * d->gait.frequency_hz * f.time_s);
       *max_error = std::max(*max_error, std::abs(f.joint_angles[0] - target));
     }
   } tracker;

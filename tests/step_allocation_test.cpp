@@ -18,8 +18,12 @@ void* operator new(std::size_t size) {
   if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
   throw std::bad_alloc();
 }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete(void* p) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+  std::free(p);
+}
 
 namespace {
 
@@ -31,7 +35,9 @@ void* counting_realloc(void* p, dsizeint, dsizeint size) {
   ++g_allocations;
   return std::realloc(p, size);
 }
-void counting_free(void* p, dsizeint) { std::free(p); }
+void counting_free(void* p, dsizeint) {
+  std::free(p);
+}
 
 struct AllocationWatch : finforge::TrajectoryObserver {
   long after_first_step = -1;

@@ -19,7 +19,8 @@ inline std::string read_text(const std::filesystem::path& p) {
 
 // A fresh empty folder for one test.
 inline std::filesystem::path scratch_dir(const std::string& name) {
-  const auto p = std::filesystem::temp_directory_path() / ("finforge_test_" + name + "_" + std::to_string(::getpid()));
+  const auto p =
+      std::filesystem::temp_directory_path() / ("finforge_test_" + name + "_" + std::to_string(::getpid()));
   std::filesystem::remove_all(p);
   std::filesystem::create_directories(p);
   return p;

@@ -24,16 +24,20 @@ void add_design_flags(CLI::App& c, DesignFlags& f) {
 
 FinDesign resolve_design(const std::string& file, const DesignFlags& f) {
   FinDesign d = file.empty() ? FinDesign{} : read_design_file(file);
-  if (!f.modulus.empty()) d.fin.youngs_modulus_pa = parse_quantity(f.modulus, Dimension::kPressure, "--modulus");
+  if (!f.modulus.empty())
+    d.fin.youngs_modulus_pa = parse_quantity(f.modulus, Dimension::kPressure, "--modulus");
   if (!f.length.empty()) d.fin.length_m = parse_quantity(f.length, Dimension::kLength, "--length");
   if (!f.height.empty()) d.fin.height_m = parse_quantity(f.height, Dimension::kLength, "--height");
-  if (!f.thickness.empty()) d.fin.thickness_m = parse_quantity(f.thickness, Dimension::kLength, "--thickness");
+  if (!f.thickness.empty())
+    d.fin.thickness_m = parse_quantity(f.thickness, Dimension::kLength, "--thickness");
   if (!f.segments.empty()) d.fin.segments = parse_integer(f.segments, "--segments");
   if (!f.frequency.empty())
     d.gait.frequency_hz = parse_quantity(f.frequency, Dimension::kFrequency, "--frequency");
-  if (!f.amplitude.empty()) d.gait.amplitude_rad = parse_quantity(f.amplitude, Dimension::kAngle, "--amplitude");
+  if (!f.amplitude.empty())
+    d.gait.amplitude_rad = parse_quantity(f.amplitude, Dimension::kAngle, "--amplitude");
   if (!f.bias.empty()) d.gait.bias_rad = parse_quantity(f.bias, Dimension::kAngle, "--bias");
-  if (!f.duration.empty()) d.simulation.duration_s = parse_quantity(f.duration, Dimension::kTime, "--duration");
+  if (!f.duration.empty())
+    d.simulation.duration_s = parse_quantity(f.duration, Dimension::kTime, "--duration");
   if (!f.dt.empty()) d.simulation.time_step_s = parse_quantity(f.dt, Dimension::kTime, "--dt");
   if (!f.hydro.empty()) {
     if (f.hydro == "lumped") {

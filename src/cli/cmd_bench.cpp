@@ -32,8 +32,8 @@ double evaluations_per_second(int segments, double min_seconds) {
 
 int run_bench(const BenchArgs& args) {
   const FinDesign defaults;
-  std::cout << "paper fin, " << defaults.simulation.duration_s << " s simulated at dt = "
-            << defaults.simulation.time_step_s * 1000 << " ms, one thread\n";
+  std::cout << "paper fin, " << defaults.simulation.duration_s
+            << " s simulated at dt = " << defaults.simulation.time_step_s * 1000 << " ms, one thread\n";
   for (const int segments : {3, 10}) {
     const double rate = evaluations_per_second(segments, args.seconds);
     std::cout << "  " << segments << " segments: " << rate << " evaluations/s (" << 1000.0 / rate

@@ -27,8 +27,8 @@ void print_progress(const EvolutionProgress& p, bool terminal) {
     const int width = 30;
     const int filled = static_cast<int>(width * p.evaluations_done / std::max(1L, p.evaluations_total));
     std::fprintf(stderr, "\r[%s%s] %ld/%ld evaluations  %.0f eval/s  %.0f s left  best %.3f cm/s ",
-                 std::string(filled, '#').c_str(), std::string(width - filled, ' ').c_str(), p.evaluations_done,
-                 p.evaluations_total, rate, left, p.best_fitness_cm_s);
+                 std::string(filled, '#').c_str(), std::string(width - filled, ' ').c_str(),
+                 p.evaluations_done, p.evaluations_total, rate, left, p.best_fitness_cm_s);
     if (p.generation == p.generations_total) std::fprintf(stderr, "\n");
   } else {
     std::fprintf(stderr, "generation %d/%d: %ld/%ld evaluations, %.0f eval/s, %.0f s left, best %.4f cm/s\n",
@@ -45,19 +45,26 @@ int run_evolve(const EvolveArgs& a) {
   if (a.evaluations != 0) e.evaluations = a.evaluations;
   if (a.seed >= 0) e.seed = static_cast<std::uint64_t>(a.seed);
   validate(e);
-  if (a.threads < 0) throw InputError("--threads: " + std::to_string(a.threads) + " is out of range (expected >= 0)");
+  if (a.threads < 0)
+    throw InputError("--threads: " + std::to_string(a.threads) + " is out of range (expected >= 0)");
   EvolutionOptions options;
   options.out_dir = a.out_dir;
-  options.threads = a.threads > 0 ? a.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  options.threads =
+      a.threads > 0 ? a.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   options.resume = a.resume;
   const bool terminal = ::isatty(STDERR_FILENO) != 0;
-  if (!a.quiet) options.on_generation = [terminal](const EvolutionProgress& p) { print_progress(p, terminal); };
+  if (!a.quiet)
+    options.on_generation = [terminal](const EvolutionProgress& p) { print_progress(p, terminal); };
   const EvolutionResult r = run_evolution(e, options);
   std::cout << "best: " << r.best.best.evaluation.fitness << " cm/s (run " << r.best.run << ") with";
-  for (std::size_t i = 0; i < e.genes.size(); ++i) std::cout << ' ' << e.genes[i].name << " = " << r.best.best.genes[i];
-  std::cout << "\n" << r.evaluations << " evaluations (" << r.simulations << " simulated) in " << r.wall_s << " s on "
-            << options.threads << " threads: " << r.simulations / std::max(1e-9, r.wall_s) << " simulations/s\n";
-  std::cout << "wrote " << a.out_dir << "/{results.json,history.csv,best_design.json,convergence.svg,landscape_*.svg}\n";
+  for (std::size_t i = 0; i < e.genes.size(); ++i)
+    std::cout << ' ' << e.genes[i].name << " = " << r.best.best.genes[i];
+  std::cout << "\n"
+            << r.evaluations << " evaluations (" << r.simulations << " simulated) in " << r.wall_s << " s on "
+            << options.threads << " threads: " << r.simulations / std::max(1e-9, r.wall_s)
+            << " simulations/s\n";
+  std::cout << "wrote " << a.out_dir
+            << "/{results.json,history.csv,best_design.json,convergence.svg,landscape_*.svg}\n";
   return 0;
 }
 
@@ -65,11 +72,14 @@ int run_evolve(const EvolveArgs& a) {
 
 void register_evolve(CLI::App& app, int& status) {
   auto a = std::make_shared<EvolveArgs>();
-  CLI::App* c = app.add_subcommand("evolve", "Evolve fins: the paper's hill climber or genetic algorithm, in parallel.");
-  c->add_option("experiment", a->experiment_file, "experiment file (JSON), e.g. examples/quick.json")->required();
+  CLI::App* c = app.add_subcommand(
+      "evolve", "Evolve fins: the paper's hill climber or genetic algorithm, in parallel.");
+  c->add_option("experiment", a->experiment_file, "experiment file (JSON), e.g. examples/quick.json")
+      ->required();
   c->add_option("--out", a->out_dir, "output folder")->required();
   c->add_option("--runs", a->runs, "independent replicate runs [default: the file's]");
-  c->add_option("--generations", a->generations, "generations after the initial population [default: the file's]");
+  c->add_option("--generations", a->generations,
+                "generations after the initial population [default: the file's]");
   c->add_option("--population", a->population, "population size [default: the file's]");
   c->add_option("--evaluations", a->evaluations, "hill climber: evaluations per run [default: the file's]");
   c->add_option("--seed", a->seed, "experiment seed; each run's seed derives from it [default: the file's]");

@@ -11,8 +11,8 @@
 #include "analytic_model.h"
 #include "cli/cli_common.h"
 #include "cli/commands.h"
-#include "simulation.h"
 #include "json_reader.h"
+#include "simulation.h"
 #include "svg_plot.h"
 #include "thread_pool.h"
 #include "units.h"
@@ -29,12 +29,15 @@ struct SweepArgs {
 std::vector<double> parse_sweep(const std::string& spec) {
   const auto first = spec.find(':'), second = spec.find(':', first == std::string::npos ? 0 : first + 1);
   if (first == std::string::npos || second == std::string::npos)
-    throw InputError("--sweep-modulus: '" + spec + "' is not a range (expected FROM:TO:STEP, e.g. 0.05GPa:5GPa:0.05GPa)");
+    throw InputError("--sweep-modulus: '" + spec +
+                     "' is not a range (expected FROM:TO:STEP, e.g. 0.05GPa:5GPa:0.05GPa)");
   const double from = parse_quantity(spec.substr(0, first), Dimension::kPressure, "--sweep-modulus");
-  const double to = parse_quantity(spec.substr(first + 1, second - first - 1), Dimension::kPressure, "--sweep-modulus");
+  const double to =
+      parse_quantity(spec.substr(first + 1, second - first - 1), Dimension::kPressure, "--sweep-modulus");
   const double step = parse_quantity(spec.substr(second + 1), Dimension::kPressure, "--sweep-modulus");
   if (!(from > 0) || !(to >= from) || !(step > 0) || (to - from) / step > 100000)
-    throw InputError("--sweep-modulus: '" + spec + "' is out of range (expected 0 < FROM <= TO, STEP > 0, at most 100000 points)");
+    throw InputError("--sweep-modulus: '" + spec +
+                     "' is out of range (expected 0 < FROM <= TO, STEP > 0, at most 100000 points)");
   std::vector<double> values;
   for (long i = 0;; ++i) {
     const double v = from + i * step;
@@ -90,7 +93,8 @@ int run_model(const SweepArgs& a) {
   const FinDesign base = resolve_design(a.design_file, a.flags);
   const std::vector<double> moduli = parse_sweep(a.sweep);
   std::vector<SweepPoint> points(moduli.size());
-  ThreadPool pool(a.threads > 0 ? a.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+  ThreadPool pool(a.threads > 0 ? a.threads
+                                : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
   pool.parallel_for(moduli.size(), [&](std::size_t i) {
     FinDesign d = base;
     d.fin.youngs_modulus_pa = moduli[i];
@@ -104,7 +108,8 @@ int run_sweep(const SweepArgs& a) {
   const FinDesign base = resolve_design(a.design_file, a.flags);
   const std::vector<double> moduli = parse_sweep(a.sweep);
   std::vector<SweepPoint> points(moduli.size());
-  ThreadPool pool(a.threads > 0 ? a.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+  ThreadPool pool(a.threads > 0 ? a.threads
+                                : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
   pool.parallel_for(moduli.size(), [&](std::size_t i) {
     FinDesign d = base;
     d.fin.youngs_modulus_pa = moduli[i];
@@ -127,14 +132,16 @@ void add_common(CLI::App* c, SweepArgs& a) {
 void register_model(CLI::App& app, int& status) {
   auto a = std::make_shared<SweepArgs>();
   CLI::App* c = app.add_subcommand(
-      "model", "Anchored-body analytic model (body held, massless segments): speed against modulus (Fig. 4).");
+      "model",
+      "Anchored-body analytic model (body held, massless segments): speed against modulus (Fig. 4).");
   add_common(c, *a);
   c->callback([a, &status] { status = guarded([&] { return run_model(*a); }); });
 }
 
 void register_sweep(CLI::App& app, int& status) {
   auto a = std::make_shared<SweepArgs>();
-  CLI::App* c = app.add_subcommand("sweep", "ODE simulation of every modulus in a range, in parallel (Fig. 5).");
+  CLI::App* c =
+      app.add_subcommand("sweep", "ODE simulation of every modulus in a range, in parallel (Fig. 5).");
   add_common(c, *a);
   c->callback([a, &status] { status = guarded([&] { return run_sweep(*a); }); });
 }
