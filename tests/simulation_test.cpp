@@ -13,6 +13,19 @@ namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
+// The largest passive joint angle reached at any step, rad.
+double max_passive_joint_angle(const FinDesign& d) {
+  struct Watch : TrajectoryObserver {
+    double max_angle = 0.0;
+    void on_frame(const FrameView& f) override {
+      for (std::size_t i = 1; i < f.joint_angles.size(); ++i)
+        max_angle = std::max(max_angle, std::abs(f.joint_angles[i]));
+    }
+  } watch;
+  simulate(make_model(d), {&watch, 0.0});
+  return watch.max_angle;
+}
+
 SimulationResult run(const FinDesign& d) {
   return simulate(make_model(d));
 }
@@ -126,16 +139,7 @@ TEST(Simulate, StiffFinMovesAsOneRigidPlate) {
   d.fin.thickness_m = 0.002;
   d.fin.segments = 5;
   d.simulation.duration_s = 2.0;
-  double max_passive = 0.0;
-  struct Watch : TrajectoryObserver {
-    double* max_passive;
-    void on_frame(const FrameView& f) override {
-      for (std::size_t i = 1; i < f.joint_angles.size(); ++i)
-        *max_passive = std::max(*max_passive, std::abs(f.joint_angles[i]));
-    }
-  } watch;
-  watch.max_passive = &max_passive;
-  simulate(make_model(d), {&watch, 0.004});
+  const double max_passive = max_passive_joint_angle(d);
   EXPECT_LT(max_passive, 0.01 * kDeg);
 }
 
@@ -143,16 +147,7 @@ TEST(Simulate, SoftFinBendsUnderTheWater) {
   FinDesign d;
   d.fin.youngs_modulus_pa = 10e6;
   d.simulation.duration_s = 3.0;
-  double max_passive = 0.0;
-  struct Watch : TrajectoryObserver {
-    double* max_passive;
-    void on_frame(const FrameView& f) override {
-      for (std::size_t i = 1; i < f.joint_angles.size(); ++i)
-        *max_passive = std::max(*max_passive, std::abs(f.joint_angles[i]));
-    }
-  } watch;
-  watch.max_passive = &max_passive;
-  simulate(make_model(d), {&watch, 0.004});
+  const double max_passive = max_passive_joint_angle(d);
   EXPECT_GT(max_passive, 3.0 * kDeg);
 }
 

@@ -89,7 +89,9 @@ int finish(const SweepArgs& a, const FinDesign& base, const std::vector<SweepPoi
   return 0;
 }
 
-int run_model(const SweepArgs& a) {
+// Evaluates `point_at(design with that modulus)` for every modulus of the sweep, in parallel.
+template <typename PointAt>
+int sweep_in_parallel(const SweepArgs& a, const char* what, bool steady_column, PointAt point_at) {
   const FinDesign base = resolve_design(a.design_file, a.flags);
   const std::vector<double> moduli = parse_sweep(a.sweep);
   std::vector<SweepPoint> points(moduli.size());
@@ -98,25 +100,22 @@ int run_model(const SweepArgs& a) {
   pool.parallel_for(moduli.size(), [&](std::size_t i) {
     FinDesign d = base;
     d.fin.youngs_modulus_pa = moduli[i];
-    const AnalyticPrediction p = predict_anchored(d);
-    points[i] = {moduli[i], p.speed_m_s * 100.0, 0.0, true};
+    points[i] = point_at(d);
   });
-  return finish(a, base, points, "anchored model", false);
+  return finish(a, base, points, what, steady_column);
+}
+
+int run_model(const SweepArgs& a) {
+  return sweep_in_parallel(a, "anchored model", false, [](const FinDesign& d) {
+    return SweepPoint{d.fin.youngs_modulus_pa, predict_anchored(d).speed_m_s * 100.0, 0.0, true};
+  });
 }
 
 int run_sweep(const SweepArgs& a) {
-  const FinDesign base = resolve_design(a.design_file, a.flags);
-  const std::vector<double> moduli = parse_sweep(a.sweep);
-  std::vector<SweepPoint> points(moduli.size());
-  ThreadPool pool(a.threads > 0 ? a.threads
-                                : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
-  pool.parallel_for(moduli.size(), [&](std::size_t i) {
-    FinDesign d = base;
-    d.fin.youngs_modulus_pa = moduli[i];
+  return sweep_in_parallel(a, "ODE simulation", true, [](const FinDesign& d) {
     const SimulationResult r = simulate(make_model(d));
-    points[i] = {moduli[i], r.mean_speed_m_s * 100.0, r.steady_speed_m_s * 100.0, r.valid};
+    return SweepPoint{d.fin.youngs_modulus_pa, r.mean_speed_m_s * 100.0, r.steady_speed_m_s * 100.0, r.valid};
   });
-  return finish(a, base, points, "ODE simulation", true);
 }
 
 void add_common(CLI::App* c, SweepArgs& a) {
