@@ -56,16 +56,8 @@ void read_simulation(JsonObjectReader& r, SimulationDef& sim) {
   r.number("duration_s", sim.duration_s);
   r.number("time_step_ms", sim.time_step_s, 1e-3);
   std::string hydro;
-  if (r.string("hydro_forces", hydro)) {
-    if (hydro == "lumped") {
-      sim.hydro_distribution = HydroDistribution::kLumped;
-    } else if (hydro == "distributed") {
-      sim.hydro_distribution = HydroDistribution::kDistributed;
-    } else {
-      throw InputError(r.field("hydro_forces") + ": '" + hydro +
-                       "' is not known (expected lumped or distributed)");
-    }
-  }
+  if (r.string("hydro_forces", hydro))
+    sim.hydro_distribution = parse_hydro_distribution(hydro, r.field("hydro_forces"));
   r.integer("steady_cycles", sim.steady_cycles);
   r.reject_unknown_keys();
 }
@@ -80,6 +72,12 @@ void read_section(JsonObjectReader& top, const std::string& key, const std::stri
 }
 
 }  // namespace
+
+HydroDistribution parse_hydro_distribution(const std::string& text, const std::string& field) {
+  if (text == "lumped") return HydroDistribution::kLumped;
+  if (text == "distributed") return HydroDistribution::kDistributed;
+  throw InputError(field + ": '" + text + "' is not known (expected lumped or distributed)");
+}
 
 FinDesign design_from_json(const nlohmann::json& document, const std::string& source) {
   FinDesign design;

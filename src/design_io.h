@@ -26,6 +26,9 @@ namespace finforge {
 FinDesign design_from_json(const nlohmann::json& document, const std::string& source);
 FinDesign read_design_file(const std::string& path);
 
+// "lumped" or "distributed"; anything else is an InputError naming `field`.
+HydroDistribution parse_hydro_distribution(const std::string& text, const std::string& field);
+
 // Every field, in file units.
 nlohmann::json design_to_json(const FinDesign& design);
 void write_design_file(const std::string& path, const FinDesign& design);

@@ -39,15 +39,7 @@ FinDesign resolve_design(const std::string& file, const DesignFlags& f) {
   if (!f.duration.empty())
     d.simulation.duration_s = parse_quantity(f.duration, Dimension::kTime, "--duration");
   if (!f.dt.empty()) d.simulation.time_step_s = parse_quantity(f.dt, Dimension::kTime, "--dt");
-  if (!f.hydro.empty()) {
-    if (f.hydro == "lumped") {
-      d.simulation.hydro_distribution = HydroDistribution::kLumped;
-    } else if (f.hydro == "distributed") {
-      d.simulation.hydro_distribution = HydroDistribution::kDistributed;
-    } else {
-      throw InputError("--hydro: '" + f.hydro + "' is not known (expected lumped or distributed)");
-    }
-  }
+  if (!f.hydro.empty()) d.simulation.hydro_distribution = parse_hydro_distribution(f.hydro, "--hydro");
   try {
     validate(d);
   } catch (const InputError& e) {
