@@ -42,9 +42,20 @@ add_library(finforge_optim src/optimizer.cpp src/thread_pool.cpp src/batch_evalu
 target_include_directories(finforge_optim PUBLIC src)
 target_link_libraries(finforge_optim PUBLIC Threads::Threads)
 
-# Evolution of fins: experiments, the runner with checkpoints, its figures.
+# The materials database (embedded from materials/*.json) and matching. Builds on the simulator.
+file(READ ${PROJECT_SOURCE_DIR}/materials/polyjet_materials.json FINFORGE_MATERIALS_JSON)
+file(READ ${PROJECT_SOURCE_DIR}/materials/connex350_printer.json FINFORGE_PRINTER_JSON)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+             materials/polyjet_materials.json materials/connex350_printer.json)
+configure_file(materials/embedded_materials.cpp.in ${CMAKE_BINARY_DIR}/embedded_materials.cpp @ONLY)
+add_library(finforge_materials materials/material_database.cpp materials/material_match.cpp
+            ${CMAKE_BINARY_DIR}/embedded_materials.cpp)
+target_include_directories(finforge_materials PUBLIC materials)
+target_link_libraries(finforge_materials PUBLIC finforge_sim finforge_optim)
+
+# Evolution of fins: experiments (free or printable genomes), the runner with checkpoints, its figures.
 add_library(finforge_evolve src/experiment.cpp src/evolution_runner.cpp src/evolution_figures.cpp)
-target_link_libraries(finforge_evolve PUBLIC finforge_sim finforge_optim finforge_plot)
+target_link_libraries(finforge_evolve PUBLIC finforge_sim finforge_optim finforge_materials finforge_plot)
 
 add_executable(finforge
   src/cli/main.cpp
@@ -53,8 +64,9 @@ add_executable(finforge
   src/cli/cmd_bench.cpp
   src/cli/cmd_evolve.cpp
   src/cli/cmd_sweep.cpp
+  src/cli/cmd_materials.cpp
 )
-target_link_libraries(finforge PRIVATE finforge_sim finforge_evolve CLI11::CLI11)
+target_link_libraries(finforge PRIVATE finforge_sim finforge_evolve finforge_materials CLI11::CLI11)
 set_target_properties(finforge PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 include(CTest)

@@ -8,6 +8,7 @@
 
 #include "design_io.h"
 #include "json_reader.h"
+#include "material_database.h"
 #include "simulation.h"
 
 namespace finforge {
@@ -23,12 +24,48 @@ std::string str(double v) {
   return s.str();
 }
 
+// The printable materials named (all of them if none), softest first, with what the fin needs.
+std::vector<PrintableChoice> printable_choices(const std::vector<std::string>& codes,
+                                               const std::string& field) {
+  const MaterialDatabase& db = default_material_database();
+  std::vector<PrintableChoice> out;
+  for (const Material* m : db.printable()) {
+    const bool wanted = codes.empty() || std::find(codes.begin(), codes.end(), m->code) != codes.end();
+    if (wanted) out.push_back({m->code, m->nominal_modulus_pa(), m->nominal_density_kg_m3()});
+  }
+  for (std::size_t i = 0; i < codes.size(); ++i) {
+    const Material& m = db.at(codes[i], field + "[" + std::to_string(i) + "]");
+    if (!m.printable_alone)
+      throw InputError(field + "[" + std::to_string(i) + "]: '" + m.code +
+                       "' does not print on its own (expected a fin material)");
+  }
+  return out;
+}
+
+// A printable genome: a material gene, and thicknesses the printer can make.
+void validate_printable(const ExperimentDef& e) {
+  if (std::none_of(e.genes.begin(), e.genes.end(), [](auto& g) { return g.name == "material"; }))
+    throw InputError(
+        "genes: no 'material' gene in a printable experiment (expected {\"name\": \"material\"})");
+  if (e.materials.empty()) throw InputError("materials: [] is empty (expected at least one material code)");
+  const double min_feature_mm = default_material_database().printer().min_feature_m * 1e3;
+  for (std::size_t i = 0; i < e.genes.size(); ++i)
+    if (e.genes[i].name == "thickness_mm" && e.genes[i].min < min_feature_mm)
+      reject("genes[" + std::to_string(i) + "].min", str(e.genes[i].min),
+             ">= the printer's minimum feature, " + str(min_feature_mm) + " mm");
+  const bool thickness_gene =
+      std::any_of(e.genes.begin(), e.genes.end(), [](auto& g) { return g.name == "thickness_mm"; });
+  if (!thickness_gene && e.design.fin.thickness_m * 1e3 < min_feature_mm)
+    reject("design.fin.thickness_mm", str(e.design.fin.thickness_m * 1e3),
+           ">= the printer's minimum feature, " + str(min_feature_mm) + " mm, in a printable experiment");
+}
+
 }  // namespace
 
 const std::vector<std::string>& known_gene_names() {
-  static const std::vector<std::string> names = {
-      "youngs_modulus_gpa", "length_cm",     "height_cm", "thickness_mm",
-      "frequency_hz",       "amplitude_deg", "bias_deg"};
+  static const std::vector<std::string> names = {"youngs_modulus_gpa", "length_cm",    "height_cm",
+                                                 "thickness_mm",       "frequency_hz", "amplitude_deg",
+                                                 "bias_deg",           "material"};
   return names;
 }
 
@@ -57,8 +94,15 @@ void validate(const ExperimentDef& e) {
     const std::string field = "genes[" + std::to_string(i) + "]";
     if (std::find(known.begin(), known.end(), g.name) == known.end())
       throw InputError(field + ".name: '" + g.name +
-                       "' is not a gene (expected one of: youngs_modulus_gpa, "
-                       "length_cm, height_cm, thickness_mm, frequency_hz, amplitude_deg, bias_deg)");
+                       "' is not a gene (expected one of: youngs_modulus_gpa, length_cm, height_cm, "
+                       "thickness_mm, frequency_hz, amplitude_deg, bias_deg, material)");
+    if (g.name == "material" && !e.printable)
+      throw InputError(field +
+                       ".name: 'material' needs \"printable\": true (expected a printable experiment)");
+    if (g.name == "youngs_modulus_gpa" && e.printable)
+      throw InputError(field +
+                       ".name: 'youngs_modulus_gpa' in a printable experiment (expected the gene "
+                       "'material', which sets the modulus)");
     for (std::size_t j = 0; j < i; ++j)
       if (e.genes[j].name == g.name) throw InputError(field + ".name: '" + g.name + "' appears twice");
     if (!(g.min < g.max)) reject(field + ".max", str(g.max), "> min (" + str(g.min) + ")");
@@ -68,6 +112,7 @@ void validate(const ExperimentDef& e) {
       std::any_of(e.genes.begin(), e.genes.end(), [](auto& g) { return g.name == "length_cm"; });
   const bool has_height =
       std::any_of(e.genes.begin(), e.genes.end(), [](auto& g) { return g.name == "height_cm"; });
+  if (e.printable) validate_printable(e);
   if (e.fixed_area_m2 < 0) reject("fixed_area_cm2", str(e.fixed_area_m2 * 1e4), ">= 0");
   if (e.fixed_area_m2 > 0 && !has_length)
     throw InputError("fixed_area_cm2: " + str(e.fixed_area_m2 * 1e4) +
@@ -138,6 +183,20 @@ ExperimentDef experiment_from_json(const nlohmann::json& document, const std::st
     }
   }
   r.number("fixed_area_cm2", e.fixed_area_m2, 1e-4);
+  r.boolean("printable", e.printable);
+  std::vector<std::string> codes;
+  if (const nlohmann::json* list = r.child("materials")) {
+    if (!list->is_array() || !std::all_of(list->begin(), list->end(), [](auto& c) { return c.is_string(); }))
+      throw InputError(r.field("materials") + ": is not an array of material codes");
+    for (const auto& c : *list) codes.push_back(c.get<std::string>());
+    if (!e.printable) throw InputError(r.field("materials") + ": given without \"printable\": true");
+  }
+  if (e.printable) e.materials = printable_choices(codes, r.field("materials"));
+  for (GeneDef& g : e.genes)
+    if (g.name == "material") {
+      g.min = 0.0;
+      g.max = static_cast<double>(e.materials.size());
+    }
   const nlohmann::json* design = r.child("design");
   std::string design_file;
   r.string("design_file", design_file);
@@ -186,6 +245,11 @@ nlohmann::json experiment_to_json(const ExperimentDef& e) {
     j["genes"].push_back(
         {{"name", g.name}, {"min", g.min}, {"max", g.max}, {"mutation_variance", g.mutation_variance}});
   if (e.fixed_area_m2 > 0) j["fixed_area_cm2"] = e.fixed_area_m2 * 1e4;
+  if (e.printable) {
+    j["printable"] = true;
+    j["materials"] = nlohmann::json::array();
+    for (const auto& m : e.materials) j["materials"].push_back(m.code);
+  }
   j["design"] = design_to_json(e.design);
   return j;
 }
@@ -210,6 +274,13 @@ FinDesign apply_genes(const ExperimentDef& e, const Genes& genes) {
       d.gait.amplitude_rad = v * kDeg;
     else if (n == "bias_deg")
       d.gait.bias_rad = v * kDeg;
+    else if (n == "material" && !e.materials.empty()) {
+      const double last = static_cast<double>(e.materials.size() - 1);
+      const PrintableChoice& m = e.materials[static_cast<std::size_t>(std::clamp(std::floor(v), 0.0, last))];
+      d.fin.youngs_modulus_pa = m.modulus_pa;
+      d.fin.density_kg_m3 = m.density_kg_m3;
+      d.fin.material_code = m.code;
+    }
   }
   if (e.fixed_area_m2 > 0 && d.fin.length_m > 0) d.fin.height_m = e.fixed_area_m2 / d.fin.length_m;
   return d;

@@ -12,6 +12,9 @@
 //   "fitness": "mean_speed" | "steady_speed",
 //   "genes": [{"name": "youngs_modulus_gpa", "min": 0, "max": 5, "mutation_variance": 0.1}, ...],
 //   "fixed_area_cm2": 20,                    // with a length_cm gene: height = area / length
+//   "printable": true,                       // the genome picks a material (gene "material") and a
+//                                            // thickness the printer can make instead of a free modulus
+//   "materials": ["FLX9870-DM", ...],         // printable only: the choice (default: every printable one)
 //   "design": { a design object, see design_io.h } or "design_file": "paper_fin.json" (relative to
 //             the experiment file)
 // }
@@ -30,7 +33,9 @@ namespace finforge {
 enum class AlgorithmKind { kHillClimber, kGenetic };
 enum class FitnessKind { kMeanSpeed, kSteadySpeed };
 
-// A gene, in the units its name carries (GPa for youngs_modulus_gpa, cm for length_cm, ...).
+// A gene, in the units its name carries (GPa for youngs_modulus_gpa, cm for length_cm, ...). The gene
+// "material" is an index into the printable choice, softest first, so a small step is a small change
+// of stiffness; its bounds are set from the choice.
 struct GeneDef {
   std::string name;
   double min = 0.0;
@@ -40,6 +45,13 @@ struct GeneDef {
 
 // The gene names a fin genome may use.
 const std::vector<std::string>& known_gene_names();
+
+// A material a printable genome may pick: what the fin needs of it.
+struct PrintableChoice {
+  std::string code;
+  double modulus_pa = 0.0;  // the database's nominal (log-midpoint) modulus
+  double density_kg_m3 = 0.0;
+};
 
 struct ExperimentDef {
   std::string description;
@@ -57,6 +69,8 @@ struct ExperimentDef {
   FitnessKind fitness = FitnessKind::kMeanSpeed;
   std::vector<GeneDef> genes;
   double fixed_area_m2 = 0.0;  // > 0: height follows length
+  bool printable = false;
+  std::vector<PrintableChoice> materials;  // printable: softest first
   FinDesign design;
 };
 

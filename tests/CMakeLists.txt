@@ -29,8 +29,12 @@ set(FINFORGE_TEST_LIBS finforge_evolve)
 finforge_test(evolve_tests evolution_test.cpp)
 target_compile_definitions(evolve_tests PRIVATE FINFORGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+set(FINFORGE_TEST_LIBS finforge_evolve finforge_materials)
+finforge_test(materials_tests materials_test.cpp)
+target_compile_definitions(materials_tests PRIVATE FINFORGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
 set(FINFORGE_TEST_LIBS finforge_sim)
-finforge_test(cli_tests cli_test.cpp)
+finforge_test(cli_tests cli_test.cpp cli_materials_test.cpp)
 target_compile_definitions(cli_tests PRIVATE FINFORGE_BINARY="$<TARGET_FILE:finforge>"
                            FINFORGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(cli_tests finforge)

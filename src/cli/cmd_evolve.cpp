@@ -59,6 +59,8 @@ int run_evolve(const EvolveArgs& a) {
   std::cout << "best: " << r.best.best.evaluation.fitness << " cm/s (run " << r.best.run << ") with";
   for (std::size_t i = 0; i < e.genes.size(); ++i)
     std::cout << ' ' << e.genes[i].name << " = " << r.best.best.genes[i];
+  const FinDesign best = apply_genes(e, r.best.best.genes);
+  if (e.printable) std::cout << " (" << best.fin.material_code << ")";
   std::cout << "\n"
             << r.evaluations << " evaluations (" << r.simulations << " simulated) in " << r.wall_s << " s on "
             << options.threads << " threads: " << r.simulations / std::max(1e-9, r.wall_s)

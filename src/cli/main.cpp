@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   finforge::cli::register_evolve(app, status);
   finforge::cli::register_model(app, status);
   finforge::cli::register_sweep(app, status);
+  finforge::cli::register_materials(app, status);
   finforge::cli::register_bench(app, status);
   try {
     app.parse(argc, argv);

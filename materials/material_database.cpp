@@ -1,0 +1,337 @@
+#include "material_database.h"
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+#include <sstream>
+
+#include "json_reader.h"
+
+namespace finforge {
+
+extern const char* const kEmbeddedMaterialsJson;
+extern const char* const kEmbeddedPrinterJson;
+
+namespace {
+
+std::string str(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+Provenance parse_provenance(const std::string& text, const std::string& field) {
+  if (text == "published") return Provenance::kPublished;
+  if (text == "measured") return Provenance::kMeasured;
+  if (text == "derived") return Provenance::kDerived;
+  if (text == "estimated") return Provenance::kEstimated;
+  throw InputError(field + ": '" + text +
+                   "' is not a provenance (expected published, measured, derived or estimated)");
+}
+
+// {"min", "max", "provenance", "source"[, "formula"]}, file units x scale -> SI.
+PropertyRange read_range(const nlohmann::json& object, const std::string& path, double scale) {
+  JsonObjectReader r(object, path);
+  PropertyRange range;
+  if (!r.number("min", range.min, scale)) throw InputError(r.field("min") + ": missing (expected a number)");
+  if (!r.number("max", range.max, scale)) throw InputError(r.field("max") + ": missing (expected a number)");
+  std::string provenance;
+  if (!r.string("provenance", provenance))
+    throw InputError(r.field("provenance") +
+                     ": missing (expected published, measured, derived or estimated)");
+  range.provenance = parse_provenance(provenance, r.field("provenance"));
+  if (!r.string("source", range.source) || range.source.empty())
+    throw InputError(r.field("source") + ": missing (expected who says so and how sure)");
+  r.string("formula", range.formula);
+  r.string("status", range.status);
+  r.reject_unknown_keys();
+  if (range.provenance == Provenance::kPublished && range.status != "verified" &&
+      range.status != "second-hand" && range.status != "unverified")
+    throw InputError(r.field("status") + ": '" + range.status +
+                     "' is not known (expected verified, second-hand or unverified for a published value)");
+  if (range.provenance != Provenance::kPublished && !range.status.empty())
+    throw InputError(r.field("status") + ": given for a " + provenance_name(range.provenance) +
+                     " value (expected it only on published ones)");
+  if (!(range.min > 0)) throw InputError(r.field("min") + ": " + str(range.min / scale) + " is not positive");
+  if (!(range.max >= range.min))
+    throw InputError(r.field("max") + ": " + str(range.max / scale) + " is below min (" +
+                     str(range.min / scale) + ")");
+  if (range.provenance == Provenance::kDerived && range.formula.empty())
+    throw InputError(r.field("formula") + ": missing (expected the formula a derived value comes from)");
+  if (!range.formula.empty() && range.formula != "gent_shore_a")
+    throw InputError(r.field("formula") + ": '" + range.formula + "' is not known (expected gent_shore_a)");
+  return range;
+}
+
+std::array<double, 3> parse_colour(const std::string& text, const std::string& field) {
+  const bool ok = text.size() == 7 && text[0] == '#' &&
+                  std::all_of(text.begin() + 1, text.end(), [](char c) { return std::isxdigit(c) != 0; });
+  if (!ok) throw InputError(field + ": '" + text + "' is not a colour (expected #RRGGBB)");
+  std::array<double, 3> rgb{};
+  for (int i = 0; i < 3; ++i) rgb[i] = std::stoi(text.substr(1 + 2 * i, 2), nullptr, 16) / 255.0;
+  return rgb;
+}
+
+Material read_material(const nlohmann::json& object, const std::string& path) {
+  JsonObjectReader r(object, path);
+  Material m;
+  if (!r.string("code", m.code) || m.code.empty()) throw InputError(r.field("code") + ": missing");
+  const std::string at = path + " (" + m.code + ")";
+  JsonObjectReader named(object, at);  // the same object, errors naming the code too
+  named.string("code", m.code);
+  if (!named.string("name", m.name) || m.name.empty()) throw InputError(named.field("name") + ": missing");
+  named.string("family", m.family);
+  std::string kind;
+  named.string("kind", kind);
+  if (kind != "base" && kind != "digital")
+    throw InputError(named.field("kind") + ": '" + kind + "' is not known (expected base or digital)");
+  m.digital = kind == "digital";
+  named.boolean("printable_alone", m.printable_alone);
+  if (const nlohmann::json* bases = named.child("bases")) {
+    if (!bases->is_array()) throw InputError(named.field("bases") + ": is not an array");
+    for (std::size_t i = 0; i < bases->size(); ++i) {
+      JsonObjectReader b((*bases)[i], named.field("bases[" + std::to_string(i) + "]"));
+      MaterialBase base;
+      b.string("code", base.code);
+      b.string("role", base.role);
+      b.reject_unknown_keys();
+      if (base.role != "rigid" && base.role != "flexible" && base.role != "component")
+        throw InputError(b.field("role") + ": '" + base.role +
+                         "' is not known (expected rigid, flexible or component)");
+      m.bases.push_back(base);
+    }
+  }
+  std::string ignored;
+  named.string("bases_source", ignored);
+  if (m.digital && m.bases.size() != 2)
+    throw InputError(named.field("bases") + ": " + std::to_string(m.bases.size()) +
+                     " bases (expected the two a digital material mixes)");
+  if (!m.digital && !m.bases.empty()) throw InputError(named.field("bases") + ": given for a base material");
+  if (const nlohmann::json* e = named.child("youngs_modulus_mpa"))
+    m.modulus_pa = read_range(*e, named.field("youngs_modulus_mpa"), 1e6);
+  if (m.printable_alone && !m.modulus_pa)
+    throw InputError(named.field("youngs_modulus_mpa") +
+                     ": missing (expected a range for a printable material)");
+  if (const nlohmann::json* s = named.child("shore")) {
+    JsonObjectReader sr(*s, named.field("shore"));
+    std::string scale;
+    sr.string("scale", scale);
+    if (scale != "A" && scale != "D")
+      throw InputError(sr.field("scale") + ": '" + scale + "' is not a Shore scale (expected A or D)");
+    m.shore_scale = scale[0];
+    nlohmann::json rest = *s;
+    rest.erase("scale");
+    m.shore = read_range(rest, named.field("shore"), 1.0);
+    if (m.shore->max > 100)
+      throw InputError(sr.field("max") + ": " + str(m.shore->max) + " is above 100 points");
+  }
+  if (const nlohmann::json* d = named.child("density_g_cm3"))
+    m.density_kg_m3 = read_range(*d, named.field("density_g_cm3"), 1000.0);
+  std::string colour;
+  if (named.string("display_color", colour))
+    m.display_rgb = parse_colour(colour, named.field("display_color"));
+  named.reject_unknown_keys();
+
+  if (m.modulus_pa && m.modulus_pa->formula == "gent_shore_a") {
+    const std::string field = named.field("youngs_modulus_mpa");
+    if (!m.shore || m.shore_scale != 'A')
+      throw InputError(field +
+                       ".formula: gent_shore_a needs a Shore A range (expected \"shore\" with scale A)");
+    // A derived value must be what its formula gives, so that nobody edits it into a "measurement".
+    const double lo = gent_modulus_from_shore_a(m.shore->min), hi = gent_modulus_from_shore_a(m.shore->max);
+    if (std::abs(m.modulus_pa->min - lo) > 0.01 * lo || std::abs(m.modulus_pa->max - hi) > 0.01 * hi)
+      throw InputError(field + ": " + str(m.modulus_pa->min / 1e6) + ".." + str(m.modulus_pa->max / 1e6) +
+                       " MPa does not follow from Shore A " + str(m.shore->min) + ".." + str(m.shore->max) +
+                       " (expected " + str(lo / 1e6) + ".." + str(hi / 1e6) + " MPa by gent_shore_a)");
+  }
+  return m;
+}
+
+PrinterProfile read_printer(const nlohmann::json& document, const std::string& source) {
+  JsonObjectReader r(document, source);
+  PrinterProfile p;
+  std::string format;
+  r.string("format", format);
+  if (format != "finforge-printer-1")
+    throw InputError(r.field("format") + ": '" + format + "' is not known (expected finforge-printer-1)");
+  r.string("name", p.name);
+  auto value_of = [&](const std::string& key, std::initializer_list<std::pair<const char*, double*>> fields,
+                      double scale) {
+    const nlohmann::json* child = r.child(key);
+    if (child == nullptr) throw InputError(r.field(key) + ": missing");
+    JsonObjectReader c(*child, r.field(key));
+    for (const auto& [name, out] : fields) {
+      if (!c.number(name, *out, scale)) throw InputError(c.field(name) + ": missing (expected a number)");
+    }
+    std::string text;
+    if (!c.string("provenance", text)) throw InputError(c.field("provenance") + ": missing");
+    parse_provenance(text, c.field("provenance"));
+    c.string("source", text);
+    c.reject_unknown_keys();
+  };
+  value_of("tray_mm", {{"x", &p.tray_x_m}, {"y", &p.tray_y_m}, {"z", &p.tray_z_m}}, 1e-3);
+  value_of("layer_thickness_um",
+           {{"high_quality", &p.layer_high_quality_m}, {"digital_material", &p.layer_digital_material_m}},
+           1e-6);
+  value_of("min_feature_mm", {{"value", &p.min_feature_m}}, 1e-3);
+  value_of("thickness_error_mm", {{"min", &p.thickness_error_min_m}, {"max", &p.thickness_error_max_m}},
+           1e-3);
+  value_of("max_thickness_to_height", {{"value", &p.max_thickness_to_height}}, 1.0);
+  double loaded = 2;
+  value_of("model_materials_loaded", {{"value", &loaded}}, 1.0);
+  p.model_materials_loaded = static_cast<int>(loaded);
+  r.string("default_tab_material", p.default_tab_material);
+  r.reject_unknown_keys();
+  for (const auto& [name, v] : {std::pair{"tray_mm", p.tray_x_m * p.tray_y_m * p.tray_z_m},
+                                {"layer_thickness_um", p.layer_high_quality_m * p.layer_digital_material_m},
+                                {"min_feature_mm.value", p.min_feature_m},
+                                {"max_thickness_to_height.value", p.max_thickness_to_height}})
+    if (!(v > 0)) throw InputError(source + "." + name + ": not positive (expected > 0)");
+  if (!(p.thickness_error_min_m <= 0 && p.thickness_error_max_m >= 0))
+    throw InputError(source + ".thickness_error_mm: min must be <= 0 <= max");
+  if (loaded < 1 || loaded != std::floor(loaded))
+    throw InputError(source + ".model_materials_loaded.value: " + str(loaded) +
+                     " (expected a whole number >= 1)");
+  return p;
+}
+
+}  // namespace
+
+const char* provenance_name(Provenance provenance) {
+  switch (provenance) {
+    case Provenance::kPublished:
+      return "published";
+    case Provenance::kMeasured:
+      return "measured";
+    case Provenance::kDerived:
+      return "derived";
+    case Provenance::kEstimated:
+      return "estimated";
+  }
+  return "?";
+}
+
+double gent_modulus_from_shore_a(double s) {
+  return 1e6 * 0.0981 * (56.0 + 7.62336 * s) / (0.137505 * (254.0 - 2.54 * s));
+}
+
+double Material::nominal_modulus_pa() const {
+  return modulus_pa ? std::sqrt(modulus_pa->min * modulus_pa->max) : 0.0;
+}
+
+double Material::nominal_density_kg_m3() const {
+  return density_kg_m3 ? 0.5 * (density_kg_m3->min + density_kg_m3->max) : 1170.0;
+}
+
+MaterialDatabase::MaterialDatabase(std::vector<Material> materials, PrinterProfile printer)
+    : materials_(std::move(materials)), printer_(std::move(printer)) {}
+
+const Material* MaterialDatabase::find(const std::string& code) const {
+  for (const auto& m : materials_)
+    if (m.code == code) return &m;
+  return nullptr;
+}
+
+const Material& MaterialDatabase::at(const std::string& code, const std::string& field) const {
+  if (const Material* m = find(code)) return *m;
+  std::string known;
+  for (const Material* m : printable()) known += (known.empty() ? "" : ", ") + m->code;
+  throw InputError(field + ": '" + code + "' is not in the materials database (expected one of " + known +
+                   ")");
+}
+
+std::vector<const Material*> MaterialDatabase::printable() const {
+  std::vector<const Material*> out;
+  for (const auto& m : materials_)
+    if (m.printable_alone && m.modulus_pa) out.push_back(&m);
+  std::stable_sort(out.begin(), out.end(), [](const Material* a, const Material* b) {
+    if (a->nominal_modulus_pa() != b->nominal_modulus_pa())
+      return a->nominal_modulus_pa() < b->nominal_modulus_pa();
+    return a->code < b->code;
+  });
+  return out;
+}
+
+MaterialDatabase material_database_from_json(const nlohmann::json& materials,
+                                             const std::string& materials_source,
+                                             const nlohmann::json& printer,
+                                             const std::string& printer_source) {
+  JsonObjectReader r(materials, materials_source);
+  std::string format, description;
+  r.string("format", format);
+  if (format != "finforge-materials-1")
+    throw InputError(r.field("format") + ": '" + format + "' is not known (expected finforge-materials-1)");
+  r.string("description", description);
+  const nlohmann::json* list = r.child("materials");
+  if (list == nullptr || !list->is_array() || list->empty())
+    throw InputError(r.field("materials") + ": missing or empty (expected an array of materials)");
+  r.reject_unknown_keys();
+  std::vector<Material> out;
+  std::set<std::string> codes;
+  for (std::size_t i = 0; i < list->size(); ++i) {
+    Material m = read_material((*list)[i], r.field("materials[" + std::to_string(i) + "]"));
+    if (!codes.insert(m.code).second)
+      throw InputError(r.field("materials[" + std::to_string(i) + "].code") + ": '" + m.code +
+                       "' appears twice");
+    out.push_back(std::move(m));
+  }
+  for (std::size_t i = 0; i < out.size(); ++i)
+    for (std::size_t b = 0; b < out[i].bases.size(); ++b) {
+      const std::string& code = out[i].bases[b].code;
+      const std::string field = r.field("materials[" + std::to_string(i) + "] (" + out[i].code + ").bases[" +
+                                        std::to_string(b) + "].code");
+      if (codes.count(code) == 0) throw InputError(field + ": '" + code + "' is not in the database");
+      if (code == out[i].code) throw InputError(field + ": '" + code + "' is the material itself");
+    }
+  PrinterProfile profile = read_printer(printer, printer_source);
+  MaterialDatabase db(std::move(out), std::move(profile));
+  db.at(db.printer().default_tab_material, printer_source + ".default_tab_material");
+  return db;
+}
+
+MaterialDatabase read_material_database(const std::string& materials_path, const std::string& printer_path) {
+  const nlohmann::json materials =
+      materials_path.empty() ? parse_json_text(kEmbeddedMaterialsJson, "polyjet_materials.json (embedded)")
+                             : read_json_file(materials_path);
+  const nlohmann::json printer =
+      printer_path.empty() ? parse_json_text(kEmbeddedPrinterJson, "connex350_printer.json (embedded)")
+                           : read_json_file(printer_path);
+  return material_database_from_json(materials, materials_path.empty() ? "materials" : materials_path,
+                                     printer, printer_path.empty() ? "printer" : printer_path);
+}
+
+const MaterialDatabase& default_material_database() {
+  static const MaterialDatabase db = read_material_database();
+  return db;
+}
+
+nlohmann::json material_to_json(const Material& m) {
+  auto range = [](const PropertyRange& r, double scale) {
+    nlohmann::json j{{"min", r.min / scale},
+                     {"max", r.max / scale},
+                     {"provenance", provenance_name(r.provenance)},
+                     {"source", r.source}};
+    if (!r.formula.empty()) j["formula"] = r.formula;
+    if (!r.status.empty()) j["status"] = r.status;
+    return j;
+  };
+  nlohmann::json j{
+      {"code", m.code}, {"name", m.name}, {"family", m.family}, {"kind", m.digital ? "digital" : "base"}};
+  j["printable_alone"] = m.printable_alone;
+  if (m.digital) {
+    j["bases"] = nlohmann::json::array();
+    for (const auto& b : m.bases) j["bases"].push_back({{"code", b.code}, {"role", b.role}});
+  }
+  if (m.modulus_pa) {
+    j["youngs_modulus_mpa"] = range(*m.modulus_pa, 1e6);
+    j["nominal_modulus_mpa"] = m.nominal_modulus_pa() / 1e6;
+  }
+  if (m.shore) {
+    j["shore"] = range(*m.shore, 1.0);
+    j["shore"]["scale"] = std::string(1, m.shore_scale);
+  }
+  if (m.density_kg_m3) j["density_g_cm3"] = range(*m.density_kg_m3, 1000.0);
+  return j;
+}
+
+}  // namespace finforge

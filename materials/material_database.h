@@ -1,0 +1,103 @@
+// The PolyJet materials database and the printer profile beside it (materials/*.json, embedded in the
+// binary at build time). Every number keeps its provenance, so that a derived or estimated value is
+// never shown as a published one.
+#pragma once
+
+#include <array>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace finforge {
+
+enum class Provenance {
+  kPublished,  // a manufacturer's data sheet (the source says how directly it was seen)
+  kMeasured,   // a paper, cited in the source
+  kDerived,    // from Shore hardness through a named formula
+  kEstimated,  // the source says how
+};
+
+const char* provenance_name(Provenance provenance);
+
+// A property's range, in SI units (Pa, kg/m^3) or Shore points.
+struct PropertyRange {
+  double min = 0.0;
+  double max = 0.0;
+  Provenance provenance = Provenance::kEstimated;
+  std::string source;   // free text: who says so, how sure
+  std::string formula;  // derived values only: "gent_shore_a"
+  std::string status;   // published values: "verified", "second-hand" or "unverified" (how it was seen)
+};
+
+struct MaterialBase {
+  std::string code;  // another entry of the database
+  std::string role;  // "rigid", "flexible" or "component"
+};
+
+struct Material {
+  std::string code;                         // Stratasys code, unique: "RGD835", "FLX9870-DM"
+  std::string name;                         // "VeroWhitePlus"
+  std::string family;                       // "Vero rigid", "rubber-like digital", ...
+  bool digital = false;                     // mixed by the printer from `bases`
+  std::vector<MaterialBase> bases;          // digital materials only
+  bool printable_alone = true;              // false: only a component of a digital material
+  std::optional<PropertyRange> modulus_pa;  // Young's modulus, Pa; absent only if not printable alone
+  std::optional<PropertyRange> shore;       // hardness points
+  char shore_scale = 0;                     // 'A' or 'D'
+  std::optional<PropertyRange> density_kg_m3;
+  std::array<double, 3> display_rgb{0.8, 0.8, 0.8};  // 0..1, for 3MF display colours and figures
+
+  // The log-midpoint sqrt(min max) of the modulus range, Pa: the "nominal" modulus everywhere.
+  double nominal_modulus_pa() const;
+  // Midpoint of the density range, or the fin default (Vero's 1170 kg/m^3) if unknown.
+  double nominal_density_kg_m3() const;
+};
+
+struct PrinterProfile {
+  std::string name;
+  double tray_x_m = 0.34, tray_y_m = 0.34, tray_z_m = 0.2;  // build envelope, m
+  double layer_high_quality_m = 16e-6, layer_digital_material_m = 30e-6;
+  double min_feature_m = 0.6e-3;            // thinnest wall the printer reliably makes, m
+  double thickness_error_min_m = -0.15e-3;  // printed minus nominal plate thickness, m
+  double thickness_error_max_m = 0.15e-3;
+  double max_thickness_to_height = 0.1;  // above it the thin-plate stiffness formula fails
+  int model_materials_loaded = 2;        // base materials jetted at once
+  std::string default_tab_material = "RGD835";
+};
+
+class MaterialDatabase {
+ public:
+  MaterialDatabase(std::vector<Material> materials, PrinterProfile printer);
+
+  const std::vector<Material>& materials() const { return materials_; }
+  const PrinterProfile& printer() const { return printer_; }
+  const Material* find(const std::string& code) const;
+  // Throws InputError naming `field`, the code and a few known codes.
+  const Material& at(const std::string& code, const std::string& field = "material") const;
+  // Materials with a modulus that print alone, stiffest last (ties by code): what a fin can be made of.
+  std::vector<const Material*> printable() const;
+
+ private:
+  std::vector<Material> materials_;
+  PrinterProfile printer_;
+};
+
+// Validates (min <= max, positive values, unique codes, known provenance tags, bases that exist,
+// derived values that match their formula) and throws InputError naming the entry and the field.
+MaterialDatabase material_database_from_json(const nlohmann::json& materials,
+                                             const std::string& materials_source,
+                                             const nlohmann::json& printer,
+                                             const std::string& printer_source);
+// Empty paths take the embedded files.
+MaterialDatabase read_material_database(const std::string& materials_path = "",
+                                        const std::string& printer_path = "");
+// The embedded database, loaded once.
+const MaterialDatabase& default_material_database();
+
+// Gent's Shore A to Young's modulus proxy, Pa: E = 0.0981 (56 + 7.62336 S) / (0.137505 (254 - 2.54 S)) MPa.
+double gent_modulus_from_shore_a(double shore_a);
+
+nlohmann::json material_to_json(const Material& material);
+
+}  // namespace finforge

@@ -1,0 +1,250 @@
+#include "material_match.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <thread>
+
+#include "optimizer.h"
+#include "simulation.h"
+#include "thread_pool.h"
+#include "units.h"
+
+namespace finforge {
+namespace {
+
+std::string mm(double m) {
+  std::ostringstream s;
+  s.precision(3);
+  s << m * 1e3 << " mm";
+  return s.str();
+}
+
+std::string mpa(double pa) {
+  std::ostringstream s;
+  s.precision(4);
+  s << pa / 1e6 << " MPa";
+  return s.str();
+}
+
+int worker_count(int threads) {
+  return threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
+
+// One simulation case of a fin made of a material: modulus, thickness.
+struct Case {
+  double modulus_pa;
+  double thickness_m;
+};
+
+double speed_cm_s(FinDesign design, const Material& material, const Case& c, bool& valid) {
+  design.fin.youngs_modulus_pa = c.modulus_pa;
+  design.fin.thickness_m = c.thickness_m;
+  design.fin.density_kg_m3 = material.nominal_density_kg_m3();
+  design.fin.material_code = material.code;
+  const SimulationResult r = simulate(make_model(design));
+  if (!r.valid) {
+    valid = false;
+    return 0.0;
+  }
+  return r.mean_speed_m_s * 100.0;
+}
+
+// The cases for one material: nominal first, then the modulus range ends (and, robust, the thickness
+// error ends and random draws).
+std::vector<Case> cases_for(const Material& m, double thickness_m, const PrinterProfile& printer,
+                            const MatchOptions& options, std::size_t material_index) {
+  const double lo = m.modulus_pa->min, hi = m.modulus_pa->max, mid = m.nominal_modulus_pa();
+  std::vector<Case> cases{{mid, thickness_m}, {lo, thickness_m}, {hi, thickness_m}};
+  if (!options.robust) return cases;
+  const double thin = std::max(1e-5, thickness_m + printer.thickness_error_min_m);
+  const double thick = thickness_m + printer.thickness_error_max_m;
+  for (double e : {lo, mid, hi})
+    for (double h : {thin, thick}) cases.push_back({e, h});
+  // Each material draws from its own stream, so the draws do not depend on the thread count.
+  SeededEngine engine(derive_run_seed(options.seed, static_cast<int>(material_index)));
+  for (int i = 0; i < options.samples; ++i) {
+    const double e = std::exp(engine.uniform(std::log(lo), std::log(hi)));
+    cases.push_back({e, engine.uniform(thin, thick)});
+  }
+  return cases;
+}
+
+}  // namespace
+
+double log_modulus_distance(const Material& material, double target_pa) {
+  const PropertyRange& r = *material.modulus_pa;
+  if (target_pa < r.min) return std::log(r.min / target_pa);
+  if (target_pa > r.max) return std::log(target_pa / r.max);
+  return 0.0;
+}
+
+double stiffness_matched_thickness(const FinDef& fin, double modulus_pa) {
+  return fin.thickness_m * std::cbrt(fin.youngs_modulus_pa / modulus_pa);
+}
+
+MatchReport rank_materials(const MaterialDatabase& db, double target_pa) {
+  if (!(target_pa > 0) || !std::isfinite(target_pa))
+    throw InputError("modulus: " + mpa(target_pa) + " is not positive (expected a modulus > 0)");
+  MatchReport report;
+  report.target_modulus_pa = target_pa;
+  for (const Material* m : db.printable()) {
+    MaterialMatch match;
+    match.material = m;
+    match.log_distance = log_modulus_distance(*m, target_pa);
+    match.contains_target = match.log_distance == 0.0;
+    report.matches.push_back(match);
+  }
+  std::stable_sort(report.matches.begin(), report.matches.end(), [](const auto& a, const auto& b) {
+    if (a.log_distance != b.log_distance) return a.log_distance < b.log_distance;
+    return a.material->code < b.material->code;
+  });
+  const MaterialMatch& best = report.matches.front();
+  if (!best.contains_target) {
+    const auto& r = *best.material->modulus_pa;
+    report.warning = "no material's range contains " + mpa(target_pa) + "; nearest is " +
+                     best.material->code + " (" + mpa(r.min) + " .. " + mpa(r.max) + ", a factor " +
+                     std::to_string(std::exp(best.log_distance)).substr(0, 4) +
+                     " away): print it at the stiffness-matched thickness (give --design)";
+  }
+  return report;
+}
+
+double printable_thickness(const PrinterProfile& printer, double wanted_m, double height_m,
+                           std::string& warning) {
+  warning.clear();
+  const double thickest = printer.max_thickness_to_height * height_m;
+  if (wanted_m < printer.min_feature_m) {
+    warning = "matched thickness " + mm(wanted_m) + " is below the printer's minimum feature " +
+              mm(printer.min_feature_m) + ": printed at " + mm(printer.min_feature_m) + " (stiffer)";
+    return printer.min_feature_m;
+  }
+  if (wanted_m > thickest) {
+    std::ostringstream ratio;
+    ratio << printer.max_thickness_to_height;
+    warning = "matched thickness " + mm(wanted_m) + " is above " + ratio.str() + " x the height (" +
+              mm(thickest) + "), where the plate stiffness formula fails: printed at " + mm(thickest) +
+              " (softer)";
+    return thickest;
+  }
+  return wanted_m;
+}
+
+void predict_matches(const MaterialDatabase& db, const FinDesign& design, const MatchOptions& options,
+                     MatchReport& report) {
+  std::vector<std::vector<Case>> cases(report.matches.size());
+  for (std::size_t i = 0; i < report.matches.size(); ++i) {
+    MaterialMatch& m = report.matches[i];
+    m.matched_thickness_m = stiffness_matched_thickness(design.fin, m.material->nominal_modulus_pa());
+    m.printed_thickness_m =
+        printable_thickness(db.printer(), *m.matched_thickness_m, design.fin.height_m, m.thickness_warning);
+    // Seeded by the material's place in the database, not in the ranking.
+    const auto& all = db.materials();
+    const std::size_t db_index = static_cast<std::size_t>(m.material - all.data());
+    cases[i] = cases_for(*m.material, m.printed_thickness_m, db.printer(), options, db_index);
+  }
+  std::vector<std::pair<std::size_t, std::size_t>> jobs;
+  for (std::size_t i = 0; i < cases.size(); ++i)
+    for (std::size_t c = 0; c < cases[i].size(); ++c) jobs.emplace_back(i, c);
+  std::vector<double> speeds(jobs.size());
+  std::vector<char> valid(jobs.size(), 1);
+  ThreadPool pool(worker_count(options.threads));
+  pool.parallel_for(jobs.size(), [&](std::size_t j) {
+    const auto [i, c] = jobs[j];
+    bool ok = true;
+    speeds[j] = speed_cm_s(design, *report.matches[i].material, cases[i][c], ok);
+    valid[j] = ok ? 1 : 0;
+  });
+  std::size_t j = 0;
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    SpeedRange range;
+    range.cases = static_cast<int>(cases[i].size());
+    range.nominal_cm_s = speeds[j];
+    range.min_cm_s = range.max_cm_s = speeds[j];
+    for (std::size_t c = 0; c < cases[i].size(); ++c, ++j) {
+      range.min_cm_s = std::min(range.min_cm_s, speeds[j]);
+      range.max_cm_s = std::max(range.max_cm_s, speeds[j]);
+      range.all_valid = range.all_valid && valid[j] != 0;
+    }
+    report.matches[i].predicted = range;
+  }
+  if (options.robust)
+    std::stable_sort(report.matches.begin(), report.matches.end(), [](const auto& a, const auto& b) {
+      if (a.predicted->min_cm_s != b.predicted->min_cm_s)
+        return a.predicted->min_cm_s > b.predicted->min_cm_s;
+      return a.material->code < b.material->code;
+    });
+}
+
+FinDesign bind_material(const MaterialDatabase& db, const FinDesign& design, const Material& material,
+                        bool keep_stiffness) {
+  if (!material.printable_alone || !material.modulus_pa)
+    throw InputError("material: '" + material.code +
+                     "' is not printable on its own (expected a fin material)");
+  FinDesign bound = design;
+  if (keep_stiffness) {
+    const double wanted = stiffness_matched_thickness(design.fin, material.nominal_modulus_pa());
+    std::string warning;
+    printable_thickness(db.printer(), wanted, design.fin.height_m, warning);
+    if (!warning.empty())
+      throw InputError("--keep-stiffness: " + warning.substr(0, warning.find(':')) +
+                       " (expected a printable " +
+                       "thickness; choose a stiffer or softer material, or bind without --keep-stiffness)");
+    bound.fin.thickness_m = wanted;
+  }
+  bound.fin.youngs_modulus_pa = material.nominal_modulus_pa();
+  bound.fin.density_kg_m3 = material.nominal_density_kg_m3();
+  bound.fin.material_code = material.code;
+  validate(bound);
+  return bound;
+}
+
+SpeedRange predict_speed_range(const MaterialDatabase& db, const FinDesign& design, int threads) {
+  const Material& material = db.at(design.fin.material_code, "fin.material");
+  MatchReport report;
+  report.target_modulus_pa = design.fin.youngs_modulus_pa;
+  MaterialMatch match;
+  match.material = &material;
+  report.matches.push_back(match);
+  MatchOptions options;
+  options.threads = threads;
+  // At the nominal modulus the matched thickness is the design's own: it is already bound.
+  FinDesign probe = design;
+  probe.fin.youngs_modulus_pa = material.nominal_modulus_pa();
+  predict_matches(db, probe, options, report);
+  return *report.matches.front().predicted;
+}
+
+nlohmann::json match_report_to_json(const MatchReport& report) {
+  nlohmann::json j;
+  j["target_modulus_mpa"] = report.target_modulus_pa / 1e6;
+  if (!report.warning.empty()) j["warning"] = report.warning;
+  j["matches"] = nlohmann::json::array();
+  for (const MaterialMatch& m : report.matches) {
+    const PropertyRange& e = *m.material->modulus_pa;
+    nlohmann::json row{{"code", m.material->code},
+                       {"name", m.material->name},
+                       {"family", m.material->family},
+                       {"e_min_mpa", e.min / 1e6},
+                       {"e_max_mpa", e.max / 1e6},
+                       {"e_nominal_mpa", m.material->nominal_modulus_pa() / 1e6},
+                       {"provenance", provenance_name(e.provenance)},
+                       {"contains_target", m.contains_target},
+                       {"log_distance", m.log_distance}};
+    if (m.matched_thickness_m) {
+      row["matched_thickness_mm"] = *m.matched_thickness_m * 1e3;
+      row["printed_thickness_mm"] = m.printed_thickness_m * 1e3;
+      if (!m.thickness_warning.empty()) row["thickness_warning"] = m.thickness_warning;
+    }
+    if (m.predicted)
+      row["predicted_speed_cm_s"] = {{"min", m.predicted->min_cm_s},
+                                     {"nominal", m.predicted->nominal_cm_s},
+                                     {"max", m.predicted->max_cm_s},
+                                     {"cases", m.predicted->cases},
+                                     {"all_valid", m.predicted->all_valid}};
+    j["matches"].push_back(row);
+  }
+  return j;
+}
+
+}  // namespace finforge

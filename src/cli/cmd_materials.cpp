@@ -1,0 +1,202 @@
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "cli/cli_common.h"
+#include "cli/commands.h"
+#include "design_io.h"
+#include "json_reader.h"
+#include "material_match.h"
+
+namespace finforge::cli {
+namespace {
+
+struct MaterialsArgs {
+  std::string database_file, printer_file;
+  bool json = false;
+  std::string code;  // show
+  // match
+  std::string modulus, design_file;
+  int top = 5;
+  MatchOptions match;
+  std::string seed = "1";
+  // apply
+  std::string material, out;
+  bool keep_stiffness = false;
+};
+
+MaterialDatabase load(const MaterialsArgs& a) {
+  return read_material_database(a.database_file, a.printer_file);
+}
+
+std::string range_text(const PropertyRange& r, double scale, int precision = 4) {
+  std::ostringstream s;
+  s << std::setprecision(precision) << r.min / scale << " .. " << r.max / scale;
+  return s.str();
+}
+
+int run_list(const MaterialsArgs& a) {
+  const MaterialDatabase db = load(a);
+  if (a.json) {
+    nlohmann::json j = nlohmann::json::array();
+    for (const auto& m : db.materials()) j.push_back(material_to_json(m));
+    std::cout << nlohmann::json{{"printer", db.printer().name}, {"materials", j}}.dump(2) << '\n';
+    return 0;
+  }
+  std::cout << std::left << std::setw(12) << "code" << std::setw(32) << "name" << std::setw(26) << "family"
+            << std::setw(18) << "E (MPa)"
+            << "provenance\n";
+  for (const auto& m : db.materials()) {
+    std::cout << std::setw(12) << m.code << std::setw(32) << m.name << std::setw(26) << m.family;
+    if (m.modulus_pa)
+      std::cout << std::setw(18) << range_text(*m.modulus_pa, 1e6)
+                << provenance_name(m.modulus_pa->provenance)
+                << (m.modulus_pa->status.empty() ? "" : " (" + m.modulus_pa->status + ")");
+    else
+      std::cout << std::setw(18) << "-"
+                << "component only";
+    std::cout << '\n';
+  }
+  std::cout << "published: a data sheet; measured: a paper; derived: from Shore A (Gent); estimated: see "
+               "`materials show CODE`\n";
+  return 0;
+}
+
+int run_show(const MaterialsArgs& a) {
+  const MaterialDatabase db = load(a);
+  const Material& m = db.at(a.code, "CODE");
+  if (a.json) {
+    std::cout << material_to_json(m).dump(2) << '\n';
+    return 0;
+  }
+  std::cout << m.code << ": " << m.name << " (" << m.family << ", " << (m.digital ? "digital" : "base")
+            << (m.printable_alone ? "" : ", not printable alone") << ")\n";
+  for (const auto& b : m.bases) std::cout << "  mixes " << b.code << " as " << b.role << '\n';
+  auto line = [](const char* what, const std::optional<PropertyRange>& r, double scale,
+                 const std::string& unit) {
+    if (!r) return;
+    std::cout << "  " << what << ": " << range_text(*r, scale) << ' ' << unit << "  ["
+              << provenance_name(r->provenance) << (r->formula.empty() ? "" : ", " + r->formula)
+              << (r->status.empty() ? "" : ", " + r->status) << "]\n      " << r->source << '\n';
+  };
+  line("Young's modulus", m.modulus_pa, 1e6, "MPa");
+  line("Shore hardness", m.shore, 1.0, std::string("Shore ") + (m.shore_scale ? m.shore_scale : '?'));
+  line("density", m.density_kg_m3, 1000.0, "g/cm^3");
+  return 0;
+}
+
+int run_match(MaterialsArgs a) {
+  const MaterialDatabase db = load(a);
+  std::optional<FinDesign> design;
+  if (!a.design_file.empty()) design = read_design_file(a.design_file);
+  double target = 0.0;
+  if (!a.modulus.empty()) {
+    target = parse_quantity(a.modulus, Dimension::kPressure, "--modulus");
+    if (!(target > 0))
+      throw InputError("--modulus: '" + a.modulus + "' is not positive (expected a modulus > 0)");
+  } else if (design) {
+    target = design->fin.youngs_modulus_pa;
+  } else {
+    throw InputError("--modulus: missing (expected a modulus such as 1.9GPa, or --design FILE)");
+  }
+  if (a.top < 1) throw InputError("--top: " + std::to_string(a.top) + " is out of range (expected >= 1)");
+  if (a.match.samples < 0 || (a.match.samples > 0 && !a.match.robust))
+    throw InputError("--samples: " + std::to_string(a.match.samples) +
+                     " (expected >= 0, and only with --robust)");
+  if (a.match.robust && !design)
+    throw InputError("--robust: given without --design (expected a design to simulate)");
+  a.match.seed = static_cast<std::uint64_t>(parse_integer(a.seed, "--seed"));
+  MatchReport report = rank_materials(db, target);
+  if (design) {
+    FinDesign at_target = *design;
+    at_target.fin.youngs_modulus_pa = target;
+    predict_matches(db, at_target, a.match, report);
+  }
+  if (report.matches.size() > static_cast<std::size_t>(a.top)) report.matches.resize(a.top);
+  if (a.json) {
+    std::cout << match_report_to_json(report).dump(2) << '\n';
+    return 0;
+  }
+  if (!report.warning.empty()) std::cerr << "warning: " << report.warning << '\n';
+  std::cout << "target modulus " << std::setprecision(4) << target / 1e6 << " MPa"
+            << (a.match.robust ? ", ranked by worst-case predicted speed"
+                               : ", ranked by log-modulus distance")
+            << '\n';
+  std::cout << std::left << std::setw(12) << "code" << std::setw(32) << "name" << std::setw(18) << "E (MPa)"
+            << std::setw(10) << "contains" << std::setw(9) << "log dist";
+  if (design)
+    std::cout << std::setw(14) << "thickness mm"
+              << "speed cm/s (min nominal max)";
+  std::cout << '\n';
+  for (const auto& m : report.matches) {
+    std::cout << std::setw(12) << m.material->code << std::setw(32) << m.material->name << std::setw(18)
+              << range_text(*m.material->modulus_pa, 1e6) << std::setw(10)
+              << (m.contains_target ? "yes" : "no") << std::setw(9) << std::setprecision(3) << m.log_distance;
+    if (m.predicted) {
+      std::ostringstream t, v;
+      t << std::setprecision(3) << m.printed_thickness_m * 1e3 << (m.thickness_warning.empty() ? "" : " !");
+      v << std::fixed << std::setprecision(2) << m.predicted->min_cm_s << ' ' << m.predicted->nominal_cm_s
+        << ' ' << m.predicted->max_cm_s << (m.predicted->all_valid ? "" : " (a case diverged)");
+      std::cout << std::setw(14) << t.str() << v.str();
+    }
+    std::cout << '\n';
+    if (!m.thickness_warning.empty()) std::cout << "    ! " << m.thickness_warning << '\n';
+  }
+  return 0;
+}
+
+int run_apply(const MaterialsArgs& a) {
+  const MaterialDatabase db = load(a);
+  const FinDesign design = read_design_file(a.design_file);
+  const Material& material = db.at(a.material, "--material");
+  const FinDesign bound = bind_material(db, design, material, a.keep_stiffness);
+  write_design_file(a.out, bound);
+  std::cout << "bound to " << material.code << " (" << material.name << "): E " << std::setprecision(4)
+            << bound.fin.youngs_modulus_pa / 1e6 << " MPa nominal, thickness " << bound.fin.thickness_m * 1e3
+            << " mm, K " << fin_stiffness(bound.fin) << " N m (was " << fin_stiffness(design.fin) << ")\n"
+            << "wrote " << a.out << '\n';
+  return 0;
+}
+
+}  // namespace
+
+void register_materials(CLI::App& app, int& status) {
+  auto a = std::make_shared<MaterialsArgs>();
+  CLI::App* c = app.add_subcommand("materials", "The PolyJet materials database: list, show, match, apply.");
+  c->require_subcommand(1);
+  c->add_option("--database", a->database_file, "materials JSON file [default: the embedded Connex350 set]");
+  c->add_option("--printer", a->printer_file, "printer profile JSON file [default: the embedded Connex350]");
+
+  CLI::App* list =
+      c->add_subcommand("list", "Every material: code, name, family, modulus range, provenance.");
+  list->add_flag("--json", a->json, "print JSON");
+  list->callback([a, &status] { status = guarded([&] { return run_list(*a); }); });
+
+  CLI::App* show = c->add_subcommand("show", "One material with every value's provenance and source.");
+  show->add_option("CODE", a->code, "material code, e.g. RGD835")->required();
+  show->add_flag("--json", a->json, "print JSON");
+  show->callback([a, &status] { status = guarded([&] { return run_show(*a); }); });
+
+  CLI::App* match = c->add_subcommand("match", "Rank printable materials against a modulus (and a design).");
+  match->add_option("--modulus", a->modulus, "target Young's modulus, e.g. 1.9GPa [default: the design's]");
+  match->add_option("--design", a->design_file, "design file: adds K-matched thickness and predicted speeds");
+  match->add_option("--top", a->top, "how many to show [default: 5]");
+  match->add_flag("--robust", a->match.robust,
+                  "also vary thickness by the printer's error; rank by worst-case speed (needs --design)");
+  match->add_option("--samples", a->match.samples, "robust: extra random draws per material [default: 0]");
+  match->add_option("--seed", a->seed, "seed of those draws [default: 1]");
+  match->add_option("--threads", a->match.threads, "worker threads [default: all cores]");
+  match->add_flag("--json", a->json, "print JSON: target_modulus_mpa and matches");
+  match->callback([a, &status] { status = guarded([&] { return run_match(*a); }); });
+
+  CLI::App* apply = c->add_subcommand("apply", "Bind a design to a material; write the printable design.");
+  apply->add_option("design", a->design_file, "design file (JSON)")->required();
+  apply->add_option("--material", a->material, "material code")->required();
+  apply->add_flag("--keep-stiffness", a->keep_stiffness,
+                  "change the thickness so that K = E d h^3/(12 l) stays");
+  apply->add_option("--out", a->out, "printable design file to write")->required();
+  apply->callback([a, &status] { status = guarded([&] { return run_apply(*a); }); });
+}
+
+}  // namespace finforge::cli
