@@ -57,6 +57,16 @@ target_link_libraries(finforge_materials PUBLIC finforge_sim finforge_optim)
 add_library(finforge_evolve src/experiment.cpp src/evolution_runner.cpp src/evolution_figures.cpp)
 target_link_libraries(finforge_evolve PUBLIC finforge_sim finforge_optim finforge_materials finforge_plot)
 
+# Printable meshes: CGAL solids (in export/fin_mesh.cpp only: it compiles slowly), STL through assimp,
+# 3MF through lib3mf (no CMake config: found by hand; its pkg-config adds a -lzip that is not needed).
+find_package(CGAL REQUIRED)
+find_package(assimp REQUIRED)
+find_library(LIB3MF_LIBRARY NAMES 3MF REQUIRED)
+find_path(LIB3MF_INCLUDE_DIR Model/COM/NMR_DLLInterfaces.h PATH_SUFFIXES lib3mf REQUIRED)
+add_library(finforge_export export/fin_mesh.cpp export/mesh_files.cpp export/fin_export.cpp)
+target_include_directories(finforge_export PUBLIC export PRIVATE ${LIB3MF_INCLUDE_DIR})
+target_link_libraries(finforge_export PUBLIC finforge_materials PRIVATE CGAL::CGAL assimp::assimp ${LIB3MF_LIBRARY})
+
 add_executable(finforge
   src/cli/main.cpp
   src/cli/cli_common.cpp
@@ -65,8 +75,9 @@ add_executable(finforge
   src/cli/cmd_evolve.cpp
   src/cli/cmd_sweep.cpp
   src/cli/cmd_materials.cpp
+  src/cli/cmd_export.cpp
 )
-target_link_libraries(finforge PRIVATE finforge_sim finforge_evolve finforge_materials CLI11::CLI11)
+target_link_libraries(finforge PRIVATE finforge_sim finforge_evolve finforge_materials finforge_export CLI11::CLI11)
 set_target_properties(finforge PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 include(CTest)

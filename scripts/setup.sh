@@ -9,6 +9,10 @@ packages=(
   libeigen3-dev                     # small vector maths in the hydrodynamic force functions
   nlohmann-json3-dev                # design, experiment and result files
   libcli11-dev                      # the command line
+  libcgal-dev                       # printable solids: booleans, manifold and orientation checks
+  libassimp-dev                     # STL writing and reading
+  lib3mf-dev                        # 3MF with materials (assimp's 3MF writer is broken in Debian 12)
+  prusa-slicer                      # a real slicer that the tests run on the exported files
   libgtest-dev                      # the test suite
 )
 

@@ -33,8 +33,11 @@ set(FINFORGE_TEST_LIBS finforge_evolve finforge_materials)
 finforge_test(materials_tests materials_test.cpp)
 target_compile_definitions(materials_tests PRIVATE FINFORGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+set(FINFORGE_TEST_LIBS finforge_export)
+finforge_test(export_tests export_test.cpp slicer_test.cpp)
+
 set(FINFORGE_TEST_LIBS finforge_sim)
-finforge_test(cli_tests cli_test.cpp cli_materials_test.cpp)
+finforge_test(cli_tests cli_test.cpp cli_materials_test.cpp cli_export_test.cpp)
 target_compile_definitions(cli_tests PRIVATE FINFORGE_BINARY="$<TARGET_FILE:finforge>"
                            FINFORGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(cli_tests finforge)

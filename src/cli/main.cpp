@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   finforge::cli::register_model(app, status);
   finforge::cli::register_sweep(app, status);
   finforge::cli::register_materials(app, status);
+  finforge::cli::register_export(app, status);
   finforge::cli::register_bench(app, status);
   try {
     app.parse(argc, argv);

@@ -1,0 +1,186 @@
+#include "fin_export.h"
+
+#include <algorithm>
+#include <set>
+#include <sstream>
+
+#include "design_io.h"
+#include "mesh_files.h"
+#include "units.h"
+
+namespace finforge {
+namespace {
+
+std::string mm(double m, int precision = 4) {
+  std::ostringstream s;
+  s.precision(precision);
+  s << m * 1e3 << " mm";
+  return s.str();
+}
+
+double footprint_x(const FinDesign& d, const ExportOptions& o) {
+  return d.fin.length_m + (o.tab.enabled ? o.tab.length_m : 0.0);
+}
+
+double body_height(const FinDesign& d, const ExportOptions& o) {
+  return o.tab.enabled ? std::max(o.tab.thickness_m, d.fin.thickness_m) : d.fin.thickness_m;
+}
+
+std::string describe(const std::string& name, const std::string& material, const TriangleMesh& mesh) {
+  const auto b = mesh_bounds(mesh);
+  std::ostringstream s;
+  s.precision(4);
+  s << name << ": " << (material.empty() ? "no material" : material) << ", " << mesh_volume(mesh) * 1e9
+    << " mm^3, " << (b[3] - b[0]) * 1e3 << " x " << (b[4] - b[1]) * 1e3 << " x " << (b[5] - b[2]) * 1e3
+    << " mm, " << mesh.triangles.size() << " triangles";
+  return s.str();
+}
+
+// Applies the --force rule: violations are errors, or warnings when forced.
+void enforce(const std::vector<std::string>& problems, bool force, const std::string& fin,
+             std::vector<std::string>& warnings) {
+  for (const auto& p : problems) {
+    if (!force) throw InputError(fin + p + " (use --force to export anyway)");
+    warnings.push_back(fin + p + " (forced)");
+  }
+}
+
+const Material& blade_material(const FinDesign& d, const MaterialDatabase& db, const std::string& fin) {
+  if (d.fin.material_code.empty())
+    throw InputError(fin +
+                     "fin.material: '' names no material (expected a database code: bind one with "
+                     "`finforge materials apply`)");
+  const Material& m = db.at(d.fin.material_code, fin + "fin.material");
+  if (!m.printable_alone)
+    throw InputError(fin + "fin.material: '" + m.code +
+                     "' does not print on its own (expected a fin material)");
+  return m;
+}
+
+// The base materials a printer must load for `m`: itself, or the two it mixes.
+void add_loaded_bases(const Material& m, std::set<std::string>& loaded) {
+  if (m.digital)
+    for (const auto& b : m.bases) loaded.insert(b.code);
+  else
+    loaded.insert(m.code);
+}
+
+}  // namespace
+
+std::vector<std::string> printability_problems(const FinDesign& d, const ExportOptions& o,
+                                               const PrinterProfile& p) {
+  std::vector<std::string> out;
+  if (d.fin.thickness_m < p.min_feature_m)
+    out.push_back("fin.thickness_mm: " + mm(d.fin.thickness_m) +
+                  " is thinner than the printer's minimum feature " + mm(p.min_feature_m));
+  if (o.tab.enabled && o.tab.thickness_m < p.min_feature_m)
+    out.push_back("--tab-thickness: " + mm(o.tab.thickness_m) +
+                  " is thinner than the printer's minimum feature " + mm(p.min_feature_m));
+  if (body_height(d, o) > p.tray_z_m)
+    out.push_back("--tab-thickness: " + mm(body_height(d, o)) +
+                  " is taller than the printer's build height " + mm(p.tray_z_m));
+  const double usable_x = p.tray_x_m - 2 * o.tray_margin_m, usable_y = p.tray_y_m - 2 * o.tray_margin_m;
+  const double long_side = std::max(footprint_x(d, o), d.fin.height_m);
+  const double short_side = std::min(footprint_x(d, o), d.fin.height_m);
+  if (long_side > std::max(usable_x, usable_y) || short_side > std::min(usable_x, usable_y))
+    out.push_back("fin.length_cm: the fin's " + mm(footprint_x(d, o), 4) + " x " + mm(d.fin.height_m, 4) +
+                  " footprint is larger than the tray's " + mm(usable_x, 4) + " x " + mm(usable_y, 4));
+  return out;
+}
+
+std::vector<PlateSlot> lay_out_plate(const std::vector<FinDesign>& designs, const ExportOptions& o,
+                                     const PrinterProfile& p) {
+  std::vector<PlateSlot> slots;
+  const double x_end = p.tray_x_m - o.tray_margin_m, y_end = p.tray_y_m - o.tray_margin_m;
+  double column_x = o.tray_margin_m, column_width = 0.0, y = o.tray_margin_m;
+  for (const FinDesign& d : designs) {
+    const double w = footprint_x(d, o), h = d.fin.height_m;
+    if (y + h > y_end + 1e-12 && y > o.tray_margin_m) {  // next column
+      column_x += column_width + o.spacing_m;
+      column_width = 0.0;
+      y = o.tray_margin_m;
+    }
+    if (column_x + w > x_end + 1e-12 || y + h > y_end + 1e-12) {
+      throw InputError("designs: " + std::to_string(designs.size()) + " fins do not fit the " +
+                       mm(p.tray_x_m, 4) + " x " + mm(p.tray_y_m, 4) + " tray; " +
+                       std::to_string(slots.size()) + " fit (expected at most that many in one plate)");
+    }
+    slots.push_back({column_x, y});
+    column_width = std::max(column_width, w);
+    y += h + o.spacing_m;
+  }
+  return slots;
+}
+
+ExportSummary export_stl(const FinDesign& design, const ExportOptions& o, const MaterialDatabase& db,
+                         const std::string& path, bool ascii) {
+  ExportSummary summary;
+  if (!design.fin.material_code.empty()) blade_material(design, db, "");
+  enforce(printability_problems(design, o, db.printer()), o.force, "", summary.warnings);
+  const FinSolids solids = build_fin_solids(design.fin, o.tab);
+  const double tab_length = o.tab.enabled ? o.tab.length_m : 0.0;
+  const TriangleMesh solid = translated(united_solid(solids), tab_length, 0.0, 0.0);
+  write_stl(path, solid, ascii);
+  summary.bodies.push_back(describe("fin", design.fin.material_code, solid));
+  summary.warnings.push_back(
+      "an STL carries no material: assign " +
+      (design.fin.material_code.empty() ? std::string("one") : design.fin.material_code) +
+      " to the whole part in the printer's software, or export 3MF for a rigid tab");
+  return summary;
+}
+
+ExportSummary export_3mf(const std::vector<FinDesign>& designs, const ExportOptions& o,
+                         const MaterialDatabase& db, const std::string& path) {
+  ExportSummary summary;
+  if (designs.empty()) throw InputError("designs: none given (expected at least one design file)");
+  const std::string tab_code =
+      o.tab.material_code.empty() ? db.printer().default_tab_material : o.tab.material_code;
+  const Material& tab_material = db.at(tab_code, "--tab-material");
+  PrintJob job;
+  std::set<std::string> used, loaded;
+  auto use = [&](const Material& m) {
+    add_loaded_bases(m, loaded);
+    if (used.insert(m.code).second) job.materials.push_back({m.code, m.display_rgb});
+  };
+  nlohmann::json design_docs = nlohmann::json::array();
+  for (std::size_t i = 0; i < designs.size(); ++i) {
+    const std::string fin = designs.size() > 1 ? "design " + std::to_string(i + 1) + ": " : "";
+    blade_material(designs[i], db, fin);
+    enforce(printability_problems(designs[i], o, db.printer()), o.force, fin, summary.warnings);
+  }
+  const std::vector<PlateSlot> slots = lay_out_plate(designs, o, db.printer());
+  for (std::size_t i = 0; i < designs.size(); ++i) {
+    const FinDesign& d = designs[i];
+    const std::string name = "fin" + std::to_string(i + 1);
+    const Material& blade = blade_material(d, db, "");
+    use(blade);
+    const FinSolids solids = build_fin_solids(d.fin, o.tab);
+    const double dx = slots[i].x_m + (o.tab.enabled ? o.tab.length_m : 0.0);
+    job.bodies.push_back({name + " blade", translated(solids.blade, dx, slots[i].y_m, 0.0), blade.code});
+    if (solids.tab) {
+      use(tab_material);
+      job.bodies.push_back(
+          {name + " tab", translated(*solids.tab, dx, slots[i].y_m, 0.0), tab_material.code});
+    }
+    nlohmann::json doc = design_to_json(d);
+    doc["object_prefix"] = name;
+    design_docs.push_back(doc);
+  }
+  for (const PrintBody& b : job.bodies) summary.bodies.push_back(describe(b.name, b.material_name, b.mesh));
+  if (static_cast<int>(loaded.size()) > db.printer().model_materials_loaded) {
+    std::string list;
+    for (const auto& c : loaded) list += (list.empty() ? "" : ", ") + c;
+    summary.warnings.push_back(
+        "the plate needs " + std::to_string(loaded.size()) + " base materials (" + list + "); a " +
+        db.printer().name + " jets " + std::to_string(db.printer().model_materials_loaded) +
+        " at once: split it into several jobs (the bases of digital materials are unverified)");
+  }
+  job.metadata["Title"] =
+      designs.size() == 1 ? "finforge fin" : "finforge plate of " + std::to_string(designs.size()) + " fins";
+  job.metadata["Application"] = std::string("finforge ") + FINFORGE_VERSION;
+  job.metadata["Description"] = design_docs.dump();
+  write_3mf(path, job);
+  return summary;
+}
+
+}  // namespace finforge

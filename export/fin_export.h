@@ -1,0 +1,51 @@
+// From designs to files on the printer's tray: printability checks against the printer profile, the
+// plate layout, and the STL / 3MF files with their materials and metadata.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "fin_design.h"
+#include "fin_mesh.h"
+#include "material_database.h"
+
+namespace finforge {
+
+struct ExportOptions {
+  TabDef tab;
+  bool force = false;            // print a printability violation as a warning instead of an error
+  double spacing_m = 0.005;      // gap between fins on a plate, m
+  double tray_margin_m = 0.005;  // keep-out along the tray's edges, m
+};
+
+// Where each fin lands on the tray (the tab's corner at x, y), m.
+struct PlateSlot {
+  double x_m = 0.0;
+  double y_m = 0.0;
+};
+
+// Fins in columns along y, columns along x, in the order given. Throws InputError saying how many fit
+// when they do not all fit the tray.
+std::vector<PlateSlot> lay_out_plate(const std::vector<FinDesign>& designs, const ExportOptions& options,
+                                     const PrinterProfile& printer);
+
+// Violations of the printer profile (thinnest feature, envelope), one line each; empty if none.
+std::vector<std::string> printability_problems(const FinDesign& design, const ExportOptions& options,
+                                               const PrinterProfile& printer);
+
+struct ExportSummary {
+  std::vector<std::string> warnings;  // --force'd violations, unloadable material sets, STL without material
+  std::vector<std::string> bodies;    // "fin1 blade: FLX9885-DM, 2000 mm^3, 80 x 25 x 1 mm"
+};
+
+// One design as one solid (blade and tab united); units mm.
+ExportSummary export_stl(const FinDesign& design, const ExportOptions& options, const MaterialDatabase& db,
+                         const std::string& path, bool ascii);
+
+// One or more designs as one 3MF plate: per fin a blade object in its material and a tab object in the
+// tab material, object-level materials, display colours, and the designs and finforge version in the
+// metadata. Every design must name a material in the database.
+ExportSummary export_3mf(const std::vector<FinDesign>& designs, const ExportOptions& options,
+                         const MaterialDatabase& db, const std::string& path);
+
+}  // namespace finforge

@@ -1,0 +1,298 @@
+#include "mesh_files.h"
+
+#include <Model/COM/NMR_DLLInterfaces.h>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+#include <unistd.h>
+
+#include <assimp/Exporter.hpp>
+#include <assimp/Importer.hpp>
+#include <cmath>
+#include <filesystem>
+#include <memory>
+#include <stdexcept>
+
+namespace finforge {
+namespace {
+
+constexpr double kMmPerM = 1000.0;
+
+std::string temporary_path_for(const std::string& path) {
+  const std::filesystem::path p(path);
+  std::string name = ".";  // built by appending: GCC 12 warns falsely (-Wrestrict) on "." + string
+  name += p.filename().string();
+  name += ".tmp";
+  name += std::to_string(::getpid());
+  return (p.parent_path() / name).string();
+}
+
+// Writes through `write(temporary)` and renames; removes the temporary on any failure.
+template <typename Write>
+void replace_atomically(const std::string& path, Write write) {
+  const std::string temporary = temporary_path_for(path);
+  try {
+    write(temporary);
+    std::filesystem::rename(temporary, path);
+  } catch (...) {
+    std::error_code ignored;
+    std::filesystem::remove(temporary, ignored);
+    throw;
+  }
+}
+
+// ---- STL through assimp ----
+
+std::unique_ptr<aiScene> scene_of(const TriangleMesh& mesh) {
+  auto scene = std::make_unique<aiScene>();
+  // Without this flag assimp 5.2.5 treats the mesh as "verbose" and writes wrong facet normals.
+  scene->mFlags |= AI_SCENE_FLAGS_NON_VERBOSE_FORMAT;
+  scene->mRootNode = new aiNode("fin");
+  scene->mRootNode->mNumMeshes = 1;
+  scene->mRootNode->mMeshes = new unsigned[1]{0};
+  scene->mNumMaterials = 1;
+  scene->mMaterials = new aiMaterial* [1] { new aiMaterial() };
+  scene->mNumMeshes = 1;
+  scene->mMeshes = new aiMesh* [1] { new aiMesh() };
+  aiMesh& m = *scene->mMeshes[0];
+  m.mPrimitiveTypes = aiPrimitiveType_TRIANGLE;
+  m.mMaterialIndex = 0;
+  m.mNumVertices = static_cast<unsigned>(mesh.vertices.size());
+  m.mVertices = new aiVector3D[m.mNumVertices];
+  for (unsigned i = 0; i < m.mNumVertices; ++i)
+    m.mVertices[i] = aiVector3D(static_cast<ai_real>(mesh.vertices[i][0] * kMmPerM),
+                                static_cast<ai_real>(mesh.vertices[i][1] * kMmPerM),
+                                static_cast<ai_real>(mesh.vertices[i][2] * kMmPerM));
+  m.mNumFaces = static_cast<unsigned>(mesh.triangles.size());
+  m.mFaces = new aiFace[m.mNumFaces];
+  for (unsigned i = 0; i < m.mNumFaces; ++i) {
+    m.mFaces[i].mNumIndices = 3;
+    m.mFaces[i].mIndices = new unsigned[3]{mesh.triangles[i][0], mesh.triangles[i][1], mesh.triangles[i][2]};
+  }
+  return scene;
+}
+
+// ---- 3MF through lib3mf's C interface ----
+
+using namespace NMR;
+
+// Owns one lib3mf handle.
+struct Handle {
+  PLib3MFBase* p = nullptr;
+  Handle() = default;
+  Handle(const Handle&) = delete;
+  Handle& operator=(const Handle&) = delete;
+  ~Handle() {
+    if (p != nullptr) lib3mf_release(p);
+  }
+};
+
+void check(LIB3MFRESULT result, const char* what, PLib3MFBase* instance = nullptr) {
+  if (result == LIB3MF_OK) return;
+  std::string message = std::string("3mf: ") + what + " failed";
+  DWORD code = 0;
+  LPCSTR text = nullptr;
+  if (instance != nullptr && lib3mf_getlasterror(instance, &code, &text) == LIB3MF_OK && text != nullptr)
+    message += std::string(": ") + text;
+  throw std::runtime_error(message);
+}
+
+std::string read_string(PLib3MFBase* object, LIB3MFRESULT (*get)(PLib3MFBase*, LPSTR, ULONG, ULONG*)) {
+  ULONG needed = 0;
+  if (get(object, nullptr, 0, &needed) != LIB3MF_OK) return "";
+  std::string s(needed + 1, '\0');
+  if (get(object, s.data(), needed + 1, &needed) != LIB3MF_OK) return "";
+  s.resize(needed);
+  return s;
+}
+
+}  // namespace
+
+void write_stl(const std::string& path, const TriangleMesh& mesh, bool ascii) {
+  const std::unique_ptr<aiScene> scene = scene_of(mesh);
+  replace_atomically(path, [&](const std::string& temporary) {
+    Assimp::Exporter exporter;
+    if (exporter.Export(scene.get(), ascii ? "stl" : "stlb", temporary) != aiReturn_SUCCESS)
+      throw std::runtime_error("stl: writing " + path + " failed: " + exporter.GetErrorString());
+  });
+}
+
+void write_3mf(const std::string& path, const PrintJob& job) {
+  Handle model;
+  check(lib3mf_createmodel(&model.p), "creating a model");
+  check(lib3mf_model_setunit(model.p, MODELUNIT_MILLIMETER), "setting the unit", model.p);
+  Handle group;
+  check(lib3mf_model_addbasematerialgroup(model.p, &group.p), "adding the base materials", model.p);
+  DWORD group_id = 0;
+  check(lib3mf_resource_getresourceid(group.p, &group_id), "reading the material group id", group.p);
+  std::map<std::string, DWORD> material_index;
+  for (const PrintMaterial& m : job.materials) {
+    const auto byte = [](double c) {
+      return static_cast<BYTE>(std::lround(std::clamp(c, 0.0, 1.0) * 255.0));
+    };
+    const BYTE r = byte(m.display_rgb[0]), g = byte(m.display_rgb[1]), b = byte(m.display_rgb[2]);
+    DWORD index = 0;
+    check(lib3mf_basematerial_addmaterialutf8(group.p, m.name.c_str(), r, g, b, &index), "adding a material",
+          group.p);
+    // After adding: the add call leaves alpha at 0 in 1.8.1.
+    check(lib3mf_basematerial_setdisplaycolorrgba(group.p, index, r, g, b, 255), "setting a colour", group.p);
+    material_index[m.name] = index;
+  }
+  for (const PrintBody& body : job.bodies) {
+    const auto found = material_index.find(body.material_name);
+    if (found == material_index.end())
+      throw std::logic_error("3mf: body " + body.name + " names material " + body.material_name +
+                             ", not in the job");
+    Handle object;
+    check(lib3mf_model_addmeshobject(model.p, &object.p), "adding an object", model.p);
+    check(lib3mf_object_setnameutf8(object.p, body.name.c_str()), "naming an object", object.p);
+    std::vector<MODELMESHVERTEX> vertices(body.mesh.vertices.size());
+    for (std::size_t i = 0; i < vertices.size(); ++i)
+      for (int k = 0; k < 3; ++k)
+        vertices[i].m_fPosition[k] = static_cast<FLOAT>(body.mesh.vertices[i][k] * kMmPerM);
+    std::vector<MODELMESHTRIANGLE> triangles(body.mesh.triangles.size());
+    for (std::size_t i = 0; i < triangles.size(); ++i)
+      for (int k = 0; k < 3; ++k) triangles[i].m_nIndices[k] = body.mesh.triangles[i][k];
+    check(lib3mf_meshobject_setgeometry(object.p, vertices.data(), static_cast<DWORD>(vertices.size()),
+                                        triangles.data(), static_cast<DWORD>(triangles.size())),
+          "setting an object's mesh", object.p);
+    Handle handler;
+    check(lib3mf_object_createdefaultpropertyhandler(object.p, &handler.p), "adding an object-level material",
+          object.p);
+    check(lib3mf_defaultpropertyhandler_setbasematerial(handler.p, group_id, found->second),
+          "setting an object-level material", handler.p);
+    Handle item;
+    check(lib3mf_model_addbuilditem(model.p, object.p, nullptr, &item.p), "adding a build item", model.p);
+  }
+  for (const auto& [key, value] : job.metadata)
+    check(lib3mf_model_addmetadatautf8(model.p, key.c_str(), value.c_str()), "adding metadata", model.p);
+  replace_atomically(path, [&](const std::string& temporary) {
+    Handle writer;
+    check(lib3mf_model_querywriter(model.p, "3mf", &writer.p), "making a writer", model.p);
+    check(lib3mf_writer_writetofileutf8(writer.p, temporary.c_str()), ("writing " + path).c_str(), writer.p);
+  });
+}
+
+TriangleMesh read_stl(const std::string& path) {
+  Assimp::Importer importer;
+  const aiScene* scene = importer.ReadFile(path, 0);
+  if (scene == nullptr || scene->mNumMeshes == 0)
+    throw std::runtime_error("stl: reading " + path + " failed: " + importer.GetErrorString());
+  // Welded by exact position: assimp's own joining keeps vertices apart whose facet normals differ.
+  TriangleMesh out;
+  std::map<std::array<float, 3>, std::uint32_t> index_of;
+  for (unsigned k = 0; k < scene->mNumMeshes; ++k) {
+    const aiMesh& m = *scene->mMeshes[k];
+    std::vector<std::uint32_t> welded(m.mNumVertices);
+    for (unsigned i = 0; i < m.mNumVertices; ++i) {
+      const aiVector3D& v = m.mVertices[i];
+      const auto [at, added] =
+          index_of.try_emplace({v.x, v.y, v.z}, static_cast<std::uint32_t>(out.vertices.size()));
+      if (added) out.vertices.push_back({v.x / kMmPerM, v.y / kMmPerM, v.z / kMmPerM});
+      welded[i] = at->second;
+    }
+    for (unsigned i = 0; i < m.mNumFaces; ++i) {
+      if (m.mFaces[i].mNumIndices != 3) continue;
+      const unsigned* f = m.mFaces[i].mIndices;
+      out.triangles.push_back({welded[f[0]], welded[f[1]], welded[f[2]]});
+    }
+  }
+  return out;
+}
+
+ReadThreeMf read_3mf(const std::string& path) {
+  ReadThreeMf out;
+  Handle model;
+  check(lib3mf_createmodel(&model.p), "creating a model");
+  {
+    Handle reader;
+    check(lib3mf_model_queryreader(model.p, "3mf", &reader.p), "making a reader", model.p);
+    check(lib3mf_reader_readfromfileutf8(reader.p, path.c_str()), ("reading " + path).c_str(), reader.p);
+  }
+  DWORD unit = 0;
+  check(lib3mf_model_getunit(model.p, &unit), "reading the unit", model.p);
+  out.unit = static_cast<int>(unit);
+  DWORD count = 0;
+  check(lib3mf_model_getmetadatacount(model.p, &count), "counting metadata", model.p);
+  for (DWORD i = 0; i < count; ++i) {
+    ULONG needed = 0;
+    lib3mf_model_getmetadatakeyutf8(model.p, i, nullptr, 0, &needed);
+    std::string key(needed + 1, '\0');
+    lib3mf_model_getmetadatakeyutf8(model.p, i, key.data(), needed + 1, &needed);
+    key.resize(needed);
+    lib3mf_model_getmetadatavalueutf8(model.p, i, nullptr, 0, &needed);
+    std::string value(needed + 1, '\0');
+    lib3mf_model_getmetadatavalueutf8(model.p, i, value.data(), needed + 1, &needed);
+    value.resize(needed);
+    out.metadata[key] = value;
+  }
+  std::map<std::pair<DWORD, DWORD>, std::pair<std::string, std::array<std::uint8_t, 4>>> materials;
+  {
+    Handle groups;
+    check(lib3mf_model_getbasematerials(model.p, &groups.p), "listing materials", model.p);
+    BOOL more = false;
+    while (lib3mf_resourceiterator_movenext(groups.p, &more) == LIB3MF_OK && more) {
+      Handle group;
+      check(lib3mf_resourceiterator_getcurrent(groups.p, &group.p), "reading a material group", groups.p);
+      DWORD id = 0, n = 0;
+      lib3mf_resource_getresourceid(group.p, &id);
+      lib3mf_basematerial_getcount(group.p, &n);
+      for (DWORD i = 0; i < n; ++i) {
+        ULONG needed = 0;
+        lib3mf_basematerial_getnameutf8(group.p, i, nullptr, 0, &needed);
+        std::string name(needed + 1, '\0');
+        lib3mf_basematerial_getnameutf8(group.p, i, name.data(), needed + 1, &needed);
+        name.resize(needed);
+        std::array<std::uint8_t, 4> rgba{};
+        lib3mf_basematerial_getdisplaycolor(group.p, i, &rgba[0], &rgba[1], &rgba[2], &rgba[3]);
+        materials[{id, i}] = {name, rgba};
+        out.material_names.push_back(name);
+      }
+    }
+  }
+  Handle objects;
+  check(lib3mf_model_getmeshobjects(model.p, &objects.p), "listing objects", model.p);
+  BOOL more = false;
+  while (lib3mf_resourceiterator_movenext(objects.p, &more) == LIB3MF_OK && more) {
+    Handle object;
+    check(lib3mf_resourceiterator_getcurrent(objects.p, &object.p), "reading an object", objects.p);
+    ReadObject o;
+    o.name = read_string(object.p, lib3mf_object_getnameutf8);
+    DWORD nv = 0, nt = 0;
+    lib3mf_meshobject_getvertexcount(object.p, &nv);
+    lib3mf_meshobject_gettrianglecount(object.p, &nt);
+    std::vector<MODELMESHVERTEX> vertices(nv);
+    std::vector<MODELMESHTRIANGLE> triangles(nt);
+    if (nv > 0)
+      check(lib3mf_meshobject_getvertices(object.p, vertices.data(), nv, nullptr), "reading vertices",
+            object.p);
+    if (nt > 0)
+      check(lib3mf_meshobject_gettriangleindices(object.p, triangles.data(), nt, nullptr),
+            "reading triangles", object.p);
+    for (const auto& v : vertices)
+      o.mesh.vertices.push_back(
+          {v.m_fPosition[0] / kMmPerM, v.m_fPosition[1] / kMmPerM, v.m_fPosition[2] / kMmPerM});
+    for (const auto& t : triangles)
+      o.mesh.triangles.push_back({t.m_nIndices[0], t.m_nIndices[1], t.m_nIndices[2]});
+    BOOL sound = false;
+    lib3mf_meshobject_ismanifoldandoriented(object.p, &sound);
+    o.lib3mf_manifold_and_oriented = sound != 0;
+    Handle handler;
+    if (lib3mf_object_createdefaultpropertyhandler(object.p, &handler.p) == LIB3MF_OK) {
+      DWORD group = 0, index = 0;
+      if (lib3mf_defaultpropertyhandler_getbasematerial(handler.p, &group, &index) == LIB3MF_OK) {
+        const auto found = materials.find({group, index});
+        if (found != materials.end()) {
+          o.material_name = found->second.first;
+          o.display_rgba = found->second.second;
+        }
+      }
+    }
+    out.objects.push_back(std::move(o));
+  }
+  Handle items;
+  check(lib3mf_model_getbuilditems(model.p, &items.p), "listing build items", model.p);
+  while (lib3mf_builditemiterator_movenext(items.p, &more) == LIB3MF_OK && more) ++out.build_items;
+  return out;
+}
+
+}  // namespace finforge
