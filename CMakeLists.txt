@@ -67,6 +67,11 @@ add_library(finforge_export export/fin_mesh.cpp export/mesh_files.cpp export/fin
 target_include_directories(finforge_export PUBLIC export PRIVATE ${LIB3MF_INCLUDE_DIR})
 target_link_libraries(finforge_export PUBLIC finforge_materials PRIVATE CGAL::CGAL assimp::assimp ${LIB3MF_LIBRARY})
 
+# Test-tank trials: plans, sheets, statistics, analysis and calibration. Builds on materials.
+add_library(finforge_trials export/trial_statistics.cpp export/trial_plan.cpp export/trial_analysis.cpp)
+target_include_directories(finforge_trials PUBLIC export)
+target_link_libraries(finforge_trials PUBLIC finforge_materials finforge_plot)
+
 add_executable(finforge
   src/cli/main.cpp
   src/cli/cli_common.cpp
@@ -76,8 +81,9 @@ add_executable(finforge
   src/cli/cmd_sweep.cpp
   src/cli/cmd_materials.cpp
   src/cli/cmd_export.cpp
+  src/cli/cmd_trials.cpp
 )
-target_link_libraries(finforge PRIVATE finforge_sim finforge_evolve finforge_materials finforge_export CLI11::CLI11)
+target_link_libraries(finforge PRIVATE finforge_sim finforge_evolve finforge_materials finforge_export finforge_trials CLI11::CLI11)
 set_target_properties(finforge PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 include(CTest)

@@ -37,7 +37,7 @@ struct Case {
   double thickness_m;
 };
 
-double speed_cm_s(FinDesign design, const Material& material, const Case& c, bool& valid) {
+double speed_cm_s(FinDesign design, const Material& material, const Case& c, bool steady, bool& valid) {
   design.fin.youngs_modulus_pa = c.modulus_pa;
   design.fin.thickness_m = c.thickness_m;
   design.fin.density_kg_m3 = material.nominal_density_kg_m3();
@@ -47,7 +47,7 @@ double speed_cm_s(FinDesign design, const Material& material, const Case& c, boo
     valid = false;
     return 0.0;
   }
-  return r.mean_speed_m_s * 100.0;
+  return (steady ? r.steady_speed_m_s : r.mean_speed_m_s) * 100.0;
 }
 
 // The cases for one material: nominal first, then the modulus range ends (and, robust, the thickness
@@ -152,7 +152,7 @@ void predict_matches(const MaterialDatabase& db, const FinDesign& design, const 
   pool.parallel_for(jobs.size(), [&](std::size_t j) {
     const auto [i, c] = jobs[j];
     bool ok = true;
-    speeds[j] = speed_cm_s(design, *report.matches[i].material, cases[i][c], ok);
+    speeds[j] = speed_cm_s(design, *report.matches[i].material, cases[i][c], options.steady_speed, ok);
     valid[j] = ok ? 1 : 0;
   });
   std::size_t j = 0;
@@ -199,15 +199,14 @@ FinDesign bind_material(const MaterialDatabase& db, const FinDesign& design, con
   return bound;
 }
 
-SpeedRange predict_speed_range(const MaterialDatabase& db, const FinDesign& design, int threads) {
+SpeedRange predict_speed_range(const MaterialDatabase& db, const FinDesign& design,
+                               const MatchOptions& options) {
   const Material& material = db.at(design.fin.material_code, "fin.material");
   MatchReport report;
   report.target_modulus_pa = design.fin.youngs_modulus_pa;
   MaterialMatch match;
   match.material = &material;
   report.matches.push_back(match);
-  MatchOptions options;
-  options.threads = threads;
   // At the nominal modulus the matched thickness is the design's own: it is already bound.
   FinDesign probe = design;
   probe.fin.youngs_modulus_pa = material.nominal_modulus_pa();

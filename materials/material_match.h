@@ -41,10 +41,11 @@ struct MaterialMatch {
 };
 
 struct MatchOptions {
-  bool robust = false;     // also vary the thickness by the printer's error; rank by worst-case speed
-  int samples = 0;         // extra random (modulus, thickness) draws per material, robust only
-  std::uint64_t seed = 1;  // for those draws
-  int threads = 0;         // 0 = all cores; results do not depend on it
+  bool robust = false;        // also vary the thickness by the printer's error; rank by worst-case speed
+  int samples = 0;            // extra random (modulus, thickness) draws per material, robust only
+  std::uint64_t seed = 1;     // for those draws
+  int threads = 0;            // 0 = all cores; results do not depend on it
+  bool steady_speed = false;  // the speed over the last cycles (what a tank trial times), not the mean
 };
 
 struct MatchReport {
@@ -71,7 +72,8 @@ FinDesign bind_material(const MaterialDatabase& db, const FinDesign& design, con
                         bool keep_stiffness);
 
 // The speed range of a design bound to a material in the database, over its modulus range (3 runs).
-SpeedRange predict_speed_range(const MaterialDatabase& db, const FinDesign& design, int threads = 0);
+SpeedRange predict_speed_range(const MaterialDatabase& db, const FinDesign& design,
+                               const MatchOptions& options);
 
 nlohmann::json match_report_to_json(const MatchReport& report);
 

@@ -50,6 +50,11 @@ std::string render_svg(const PlotSpec& spec) {
     }
   }
   if (!std::isfinite(x_lo)) x_lo = 0, x_hi = 1, y_lo = 0, y_hi = 1;
+  const bool categorical = !spec.x_categories.empty();
+  if (categorical) {
+    x_lo = -0.6;
+    x_hi = static_cast<double>(spec.x_categories.size()) - 0.4;
+  }
   if (x_hi <= x_lo) x_hi = x_lo + 1;
   y_lo = std::min(y_lo, 0.0);
   if (y_hi <= y_lo) y_hi = y_lo + 1;
@@ -73,7 +78,11 @@ std::string render_svg(const PlotSpec& spec) {
       << "\" stroke=\"#ddd\"/><text x=\"" << left - 6 << "\" y=\"" << py(y) + 4 << "\" text-anchor=\"end\">"
       << (std::abs(y) < 1e-12 ? 0.0 : y) << "</text>\n";
   }
-  if (spec.log_x) {
+  if (categorical) {
+    for (std::size_t i = 0; i < spec.x_categories.size(); ++i)
+      o << "<text x=\"" << left + (static_cast<double>(i) - x_lo) / (x_hi - x_lo) * w << "\" y=\""
+        << top + h + 16 << "\" text-anchor=\"middle\">" << escape(spec.x_categories[i]) << "</text>\n";
+  } else if (spec.log_x) {
     for (double d = std::floor(x_lo); d <= std::ceil(x_hi); d += 1.0) {
       if (d < x_lo - 1e-9 || d > x_hi + 1e-9) continue;
       const double x = left + (d - x_lo) / (x_hi - x_lo) * w;
@@ -104,10 +113,16 @@ std::string render_svg(const PlotSpec& spec) {
     }
     for (std::size_t i = 0; i < s.x.size(); ++i) {
       if (!std::isfinite(s.y[i])) continue;
+      if (s.bar_width > 0) {
+        const double x0 = px(s.x[i] - 0.5 * s.bar_width), x1 = px(s.x[i] + 0.5 * s.bar_width);
+        o << "<rect x=\"" << x0 << "\" y=\"" << std::min(py(s.y[i]), py(0)) << "\" width=\"" << x1 - x0
+          << "\" height=\"" << std::abs(py(0) - py(s.y[i])) << "\" fill=\"" << s.color << "\" fill-opacity=\""
+          << s.opacity << "\"/>\n";
+      }
       if (i < s.y_error.size() && s.y_error[i] > 0)
         o << "<line x1=\"" << px(s.x[i]) << "\" x2=\"" << px(s.x[i]) << "\" y1=\""
-          << py(s.y[i] - s.y_error[i]) << "\" y2=\"" << py(s.y[i] + s.y_error[i]) << "\" stroke=\"" << s.color
-          << "\"/>\n";
+          << py(s.y[i] - s.y_error[i]) << "\" y2=\"" << py(s.y[i] + s.y_error[i]) << "\" stroke=\""
+          << (s.bar_width > 0 ? "#222" : s.color) << "\" stroke-width=\"1.5\"/>\n";
       if (s.marker_radius > 0)
         o << "<circle cx=\"" << px(s.x[i]) << "\" cy=\"" << py(s.y[i]) << "\" r=\"" << s.marker_radius
           << "\" fill=\"" << s.color << "\" fill-opacity=\"" << s.opacity << "\"/>\n";

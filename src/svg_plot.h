@@ -1,4 +1,4 @@
-// Minimal self-contained SVG charts (lines and scatter with axes and a legend): the figures of
+// Minimal self-contained SVG charts (lines, scatter and bars with axes and a legend): the figures of
 // evolve, sweep and trials. No dependency; opens in any browser and embeds in HTML.
 #pragma once
 
@@ -15,11 +15,13 @@ struct PlotSeries {
   bool line = true;          // false: markers only
   double marker_radius = 0;  // > 0: draw markers
   double opacity = 1.0;
+  double bar_width = 0;  // > 0: bars from 0 to y, this wide in x units (categorical charts)
 };
 
 struct PlotSpec {
   std::string title, x_label, y_label;
   bool log_x = false;
+  std::vector<std::string> x_categories;  // non-empty: x = 0, 1, ... labelled by these
   int width = 640, height = 400;
   std::vector<PlotSeries> series;
 };

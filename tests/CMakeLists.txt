@@ -36,8 +36,13 @@ target_compile_definitions(materials_tests PRIVATE FINFORGE_SOURCE_DIR="${PROJEC
 set(FINFORGE_TEST_LIBS finforge_export)
 finforge_test(export_tests export_test.cpp slicer_test.cpp)
 
+set(FINFORGE_TEST_LIBS finforge_trials)
+finforge_test(trials_tests trials_test.cpp)
+target_compile_definitions(trials_tests PRIVATE FINFORGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
 set(FINFORGE_TEST_LIBS finforge_sim)
-finforge_test(cli_tests cli_test.cpp cli_materials_test.cpp cli_export_test.cpp)
+finforge_test(cli_tests cli_test.cpp cli_materials_test.cpp cli_export_test.cpp
+               cli_trials_test.cpp)
 target_compile_definitions(cli_tests PRIVATE FINFORGE_BINARY="$<TARGET_FILE:finforge>"
                            FINFORGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(cli_tests finforge)

@@ -7,6 +7,7 @@
 
 #include "cli/cli_common.h"
 #include "cli/commands.h"
+#include "design_io.h"
 #include "evolution_runner.h"
 #include "units.h"
 
@@ -14,7 +15,7 @@ namespace finforge::cli {
 namespace {
 
 struct EvolveArgs {
-  std::string experiment_file, out_dir;
+  std::string experiment_file, out_dir, design_file;
   int runs = 0, generations = -1, population = 0, evaluations = 0, threads = 0;
   long long seed = -1;
   bool resume = false, quiet = false;
@@ -44,6 +45,7 @@ int run_evolve(const EvolveArgs& a) {
   if (a.population != 0) e.population = a.population;
   if (a.evaluations != 0) e.evaluations = a.evaluations;
   if (a.seed >= 0) e.seed = static_cast<std::uint64_t>(a.seed);
+  if (!a.design_file.empty()) e.design = read_design_file(a.design_file);
   validate(e);
   if (a.threads < 0)
     throw InputError("--threads: " + std::to_string(a.threads) + " is out of range (expected >= 0)");
@@ -79,6 +81,8 @@ void register_evolve(CLI::App& app, int& status) {
   c->add_option("experiment", a->experiment_file, "experiment file (JSON), e.g. examples/quick.json")
       ->required();
   c->add_option("--out", a->out_dir, "output folder")->required();
+  c->add_option("--design", a->design_file,
+                "base design file, replacing the experiment's (e.g. a trials calibrated.json)");
   c->add_option("--runs", a->runs, "independent replicate runs [default: the file's]");
   c->add_option("--generations", a->generations,
                 "generations after the initial population [default: the file's]");

@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   finforge::cli::register_sweep(app, status);
   finforge::cli::register_materials(app, status);
   finforge::cli::register_export(app, status);
+  finforge::cli::register_trials(app, status);
   finforge::cli::register_bench(app, status);
   try {
     app.parse(argc, argv);
