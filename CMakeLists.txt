@@ -72,6 +72,14 @@ add_library(finforge_trials export/trial_statistics.cpp export/trial_plan.cpp ex
 target_include_directories(finforge_trials PUBLIC export)
 target_link_libraries(finforge_trials PUBLIC finforge_materials finforge_plot)
 
+# The whole job (`finforge run`) and its report: sits on every stage above.
+file(READ ${PROJECT_SOURCE_DIR}/examples/pipeline_default.json FINFORGE_DEFAULT_PIPELINE_JSON)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS examples/pipeline_default.json)
+configure_file(src/embedded_pipeline.cpp.in ${CMAKE_BINARY_DIR}/embedded_pipeline.cpp @ONLY)
+add_library(finforge_pipeline src/pipeline.cpp src/pipeline_report.cpp src/fin_figures.cpp
+            ${CMAKE_BINARY_DIR}/embedded_pipeline.cpp)
+target_link_libraries(finforge_pipeline PUBLIC finforge_evolve finforge_materials finforge_export finforge_trials)
+
 add_executable(finforge
   src/cli/main.cpp
   src/cli/cli_common.cpp
@@ -82,8 +90,9 @@ add_executable(finforge
   src/cli/cmd_materials.cpp
   src/cli/cmd_export.cpp
   src/cli/cmd_trials.cpp
+  src/cli/cmd_run.cpp
 )
-target_link_libraries(finforge PRIVATE finforge_sim finforge_evolve finforge_materials finforge_export finforge_trials CLI11::CLI11)
+target_link_libraries(finforge PRIVATE finforge_sim finforge_evolve finforge_pipeline CLI11::CLI11)
 set_target_properties(finforge PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 include(CTest)

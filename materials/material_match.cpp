@@ -105,7 +105,7 @@ MatchReport rank_materials(const MaterialDatabase& db, double target_pa) {
     report.warning = "no material's range contains " + mpa(target_pa) + "; nearest is " +
                      best.material->code + " (" + mpa(r.min) + " .. " + mpa(r.max) + ", a factor " +
                      std::to_string(std::exp(best.log_distance)).substr(0, 4) +
-                     " away): print it at the stiffness-matched thickness (give --design)";
+                     " away): print it at the stiffness-matched thickness";
   }
   return report;
 }

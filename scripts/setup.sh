@@ -13,6 +13,7 @@ packages=(
   libassimp-dev                     # STL writing and reading
   lib3mf-dev                        # 3MF with materials (assimp's 3MF writer is broken in Debian 12)
   prusa-slicer                      # a real slicer that the tests run on the exported files
+  chromium                          # a real browser that the tests load report.html in
   libgtest-dev                      # the test suite
 )
 

@@ -260,9 +260,10 @@ FinDesign apply_genes(const ExperimentDef& e, const Genes& genes) {
   for (std::size_t i = 0; i < e.genes.size(); ++i) {
     const std::string& n = e.genes[i].name;
     const double v = genes[i];
-    if (n == "youngs_modulus_gpa")
+    if (n == "youngs_modulus_gpa") {
       d.fin.youngs_modulus_pa = v * 1e9;
-    else if (n == "length_cm")
+      d.fin.material_code.clear();  // a free modulus is no longer the bound material's
+    } else if (n == "length_cm")
       d.fin.length_m = v * 1e-2;
     else if (n == "height_cm")
       d.fin.height_m = v * 1e-2;

@@ -129,11 +129,13 @@ std::string render_svg(const PlotSpec& spec) {
     }
   }
   double ly = top + 14;
+  std::size_t longest = 0;
+  for (const auto& s : spec.series) longest = std::max(longest, s.label.size());
+  const double legend_x = left + w - 26 - 6.5 * static_cast<double>(longest);  // ~6.5 px a character at 12 px
   for (const auto& s : spec.series) {
     if (s.label.empty()) continue;
-    o << "<rect x=\"" << left + w - 170 << "\" y=\"" << ly - 9 << "\" width=\"12\" height=\"10\" fill=\""
-      << s.color << "\"/><text x=\"" << left + w - 152 << "\" y=\"" << ly << "\">" << escape(s.label)
-      << "</text>\n";
+    o << "<rect x=\"" << legend_x << "\" y=\"" << ly - 9 << "\" width=\"12\" height=\"10\" fill=\"" << s.color
+      << "\"/><text x=\"" << legend_x + 18 << "\" y=\"" << ly << "\">" << escape(s.label) << "</text>\n";
     ly += 16;
   }
   o << "</svg>\n";

@@ -42,7 +42,13 @@ target_compile_definitions(trials_tests PRIVATE FINFORGE_SOURCE_DIR="${PROJECT_S
 
 set(FINFORGE_TEST_LIBS finforge_sim)
 finforge_test(cli_tests cli_test.cpp cli_materials_test.cpp cli_export_test.cpp
-               cli_trials_test.cpp)
+               cli_trials_test.cpp cli_run_test.cpp)
 target_compile_definitions(cli_tests PRIVATE FINFORGE_BINARY="$<TARGET_FILE:finforge>"
                            FINFORGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(cli_tests finforge)
+
+set(FINFORGE_TEST_LIBS "")
+finforge_test(readme_tests readme_test.cpp)
+target_compile_definitions(readme_tests PRIVATE FINFORGE_BINARY="$<TARGET_FILE:finforge>"
+                           FINFORGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(readme_tests finforge)

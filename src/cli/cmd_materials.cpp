@@ -118,7 +118,8 @@ int run_match(MaterialsArgs a) {
     std::cout << match_report_to_json(report).dump(2) << '\n';
     return 0;
   }
-  if (!report.warning.empty()) std::cerr << "warning: " << report.warning << '\n';
+  if (!report.warning.empty())
+    std::cerr << "warning: " << report.warning << (design ? "" : " (give --design to see it)") << '\n';
   std::cout << "target modulus " << std::setprecision(4) << target / 1e6 << " MPa"
             << (a.match.robust ? ", ranked by worst-case predicted speed"
                                : ", ranked by log-modulus distance")

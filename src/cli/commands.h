@@ -13,5 +13,6 @@ void register_sweep(CLI::App& app, int& status);
 void register_materials(CLI::App& app, int& status);
 void register_export(CLI::App& app, int& status);
 void register_trials(CLI::App& app, int& status);
+void register_run(CLI::App& app, int& status);
 
 }  // namespace finforge::cli

@@ -10,6 +10,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", FINFORGE_VERSION);
   int status = 0;
+  finforge::cli::register_run(app, status);
   finforge::cli::register_simulate(app, status);
   finforge::cli::register_evolve(app, status);
   finforge::cli::register_model(app, status);

@@ -1,0 +1,52 @@
+#include <iostream>
+#include <memory>
+
+#include "cli/cli_common.h"
+#include "cli/commands.h"
+#include "pipeline.h"
+
+namespace finforge::cli {
+namespace {
+
+struct RunArgs {
+  std::string pipeline_file, out_dir = "finforge_run";
+  bool resume = false, quiet = false;
+};
+
+int run_run(const RunArgs& a) {
+  const PipelineDef pipeline =
+      a.pipeline_file.empty() ? default_pipeline() : read_pipeline_file(a.pipeline_file);
+  PipelineOptions options;
+  options.out_dir = a.out_dir;
+  options.resume = a.resume;
+  options.on_progress = [](const std::string& line) { std::cerr << line << std::endl; };
+  if (!a.quiet) options.on_evolution_progress = [](const std::string& line) { std::cerr << line << '\n'; };
+  const PipelineResult r = run_pipeline(pipeline, options);
+  for (const auto& w : r.warnings) std::cerr << "warning: " << w << '\n';
+  std::cout << "stages run: " << r.stages_run.size()
+            << ", skipped (done earlier): " << r.stages_skipped.size() << '\n'
+            << "printable design: " << a.out_dir << "/match/printable_design.json\n"
+            << "meshes: " << a.out_dir << "/export/{fin.stl,fin.3mf,trial_set.3mf}\n"
+            << "trial sheet: " << a.out_dir << "/trials/sheet.html\n"
+            << "report: " << r.report_path << '\n';
+  return 0;
+}
+
+}  // namespace
+
+void register_run(CLI::App& app, int& status) {
+  auto a = std::make_shared<RunArgs>();
+  CLI::App* c = app.add_subcommand(
+      "run", "The whole pipeline: evolve, match a printable material, export STL/3MF, plan trials, report.");
+  c->add_option("pipeline", a->pipeline_file,
+                "pipeline file (JSON), e.g. examples/pipeline_paper.json; omitted: the embedded default "
+                "(examples/pipeline_default.json)");
+  c->add_option("--out", a->out_dir, "output folder [default: finforge_run]");
+  c->add_flag("--resume", a->resume, "start again at the first stage not done (after a failure or a kill)");
+  c->add_flag("--quiet", a->quiet, "no per-generation progress");
+  c->footer(
+      "Exit status: 0 done, 2 bad input (the failing stage is named; earlier outputs are kept), 1 other.");
+  c->callback([a, &status] { status = guarded([&] { return run_run(*a); }); });
+}
+
+}  // namespace finforge::cli
