@@ -96,11 +96,13 @@ void check(LIB3MFRESULT result, const char* what, PLib3MFBase* instance = nullpt
   throw std::runtime_error(message);
 }
 
-std::string read_string(PLib3MFBase* object, LIB3MFRESULT (*get)(PLib3MFBase*, LPSTR, ULONG, ULONG*)) {
+// lib3mf's string getters: called once for the size, once for the text.
+template <typename Get>
+std::string read_string(Get get) {
   ULONG needed = 0;
-  if (get(object, nullptr, 0, &needed) != LIB3MF_OK) return "";
+  if (get(nullptr, 0, &needed) != LIB3MF_OK) return "";
   std::string s(needed + 1, '\0');
-  if (get(object, s.data(), needed + 1, &needed) != LIB3MF_OK) return "";
+  if (get(s.data(), needed + 1, &needed) != LIB3MF_OK) return "";
   s.resize(needed);
   return s;
 }
@@ -214,16 +216,12 @@ ReadThreeMf read_3mf(const std::string& path) {
   DWORD count = 0;
   check(lib3mf_model_getmetadatacount(model.p, &count), "counting metadata", model.p);
   for (DWORD i = 0; i < count; ++i) {
-    ULONG needed = 0;
-    lib3mf_model_getmetadatakeyutf8(model.p, i, nullptr, 0, &needed);
-    std::string key(needed + 1, '\0');
-    lib3mf_model_getmetadatakeyutf8(model.p, i, key.data(), needed + 1, &needed);
-    key.resize(needed);
-    lib3mf_model_getmetadatavalueutf8(model.p, i, nullptr, 0, &needed);
-    std::string value(needed + 1, '\0');
-    lib3mf_model_getmetadatavalueutf8(model.p, i, value.data(), needed + 1, &needed);
-    value.resize(needed);
-    out.metadata[key] = value;
+    const std::string key = read_string([&](LPSTR buffer, ULONG size, ULONG* needed) {
+      return lib3mf_model_getmetadatakeyutf8(model.p, i, buffer, size, needed);
+    });
+    out.metadata[key] = read_string([&](LPSTR buffer, ULONG size, ULONG* needed) {
+      return lib3mf_model_getmetadatavalueutf8(model.p, i, buffer, size, needed);
+    });
   }
   std::map<std::pair<DWORD, DWORD>, std::pair<std::string, std::array<std::uint8_t, 4>>> materials;
   {
@@ -237,11 +235,9 @@ ReadThreeMf read_3mf(const std::string& path) {
       lib3mf_resource_getresourceid(group.p, &id);
       lib3mf_basematerial_getcount(group.p, &n);
       for (DWORD i = 0; i < n; ++i) {
-        ULONG needed = 0;
-        lib3mf_basematerial_getnameutf8(group.p, i, nullptr, 0, &needed);
-        std::string name(needed + 1, '\0');
-        lib3mf_basematerial_getnameutf8(group.p, i, name.data(), needed + 1, &needed);
-        name.resize(needed);
+        const std::string name = read_string([&](LPSTR buffer, ULONG size, ULONG* needed) {
+          return lib3mf_basematerial_getnameutf8(group.p, i, buffer, size, needed);
+        });
         std::array<std::uint8_t, 4> rgba{};
         lib3mf_basematerial_getdisplaycolor(group.p, i, &rgba[0], &rgba[1], &rgba[2], &rgba[3]);
         materials[{id, i}] = {name, rgba};
@@ -256,7 +252,9 @@ ReadThreeMf read_3mf(const std::string& path) {
     Handle object;
     check(lib3mf_resourceiterator_getcurrent(objects.p, &object.p), "reading an object", objects.p);
     ReadObject o;
-    o.name = read_string(object.p, lib3mf_object_getnameutf8);
+    o.name = read_string([&](LPSTR buffer, ULONG size, ULONG* needed) {
+      return lib3mf_object_getnameutf8(object.p, buffer, size, needed);
+    });
     DWORD nv = 0, nt = 0;
     lib3mf_meshobject_getvertexcount(object.p, &nv);
     lib3mf_meshobject_gettrianglecount(object.p, &nt);

@@ -11,6 +11,7 @@
 #include "material_match.h"
 #include "optimizer.h"
 #include "simulation.h"
+#include "svg_plot.h"
 #include "trial_statistics.h"
 #include "units.h"
 
@@ -31,23 +32,6 @@ std::string csv_field(const std::string& s) {
   std::string out = "\"";
   for (const char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
   return out + "\"";
-}
-
-std::string html(const std::string& s) {
-  std::string out;
-  for (const char c : s) {
-    if (c == '<')
-      out += "&lt;";
-    else if (c == '>')
-      out += "&gt;";
-    else if (c == '&')
-      out += "&amp;";
-    else if (c == '"')
-      out += "&quot;";
-    else
-      out += c;
-  }
-  return out;
 }
 
 void validate(const TrialPlanDef& d) {
@@ -299,15 +283,15 @@ std::string plan_to_html(const TrialPlan& p) {
     << num(p.def.distance_m)
     << " m. Predicted speeds are the simulator's steady speeds (range over the "
        "material's modulus range).</p>\n";
-  for (const auto& w : p.warnings) o << "<p><b>Note:</b> " << html(w) << "</p>\n";
+  for (const auto& w : p.warnings) o << "<p><b>Note:</b> " << xml_escape(w) << "</p>\n";
   o << "<table><thead><tr><th>trial</th><th>block</th><th>fin</th><th>material</th><th>L x H x t</th>"
        "<th>servo</th><th>predicted cm/s</th><th>expected s</th><th>measured time s</th>"
        "<th>measured distance m</th><th>notes</th></tr></thead><tbody>\n";
   for (const auto& t : p.trials) {
     const PlannedFin& f = *std::find_if(p.fins.begin(), p.fins.end(), [&](auto& x) { return x.id == t.fin; });
     const FinDesign& d = f.design;
-    o << "<tr><td>" << t.trial << "</td><td>" << t.block << "</td><td>" << html(f.id) << "</td><td>"
-      << html(d.fin.material_code) << "</td><td>" << num(d.fin.length_m * 100, 3) << " x "
+    o << "<tr><td>" << t.trial << "</td><td>" << t.block << "</td><td>" << xml_escape(f.id) << "</td><td>"
+      << xml_escape(d.fin.material_code) << "</td><td>" << num(d.fin.length_m * 100, 3) << " x "
       << num(d.fin.height_m * 100, 3) << " cm x " << num(d.fin.thickness_m * 1e3, 3) << " mm</td><td>"
       << num(d.gait.frequency_hz, 3) << " Hz &plusmn;" << num(d.gait.amplitude_rad * kDeg, 3)
       << "&deg;</td><td>" << num(f.predicted_cm_s, 3) << " (" << num(f.predicted_min_cm_s, 3) << "&ndash;"

@@ -5,6 +5,8 @@
 #include <numbers>
 #include <sstream>
 
+#include "svg_plot.h"
+
 namespace finforge {
 namespace {
 
@@ -42,11 +44,12 @@ std::string hex(const std::array<double, 3>& rgb, double light) {
   return s.str();
 }
 
-std::string escape(const std::string& s) {
-  std::string out;
-  for (const char c : s)
-    out += c == '<' ? "&lt;" : c == '>' ? "&gt;" : c == '&' ? "&amp;" : std::string(1, c);
-  return out;
+// The root element, a white background and the title.
+void open_svg(std::ostringstream& o, double width, double height, const std::string& title) {
+  o << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << width << "\" height=\"" << height
+    << "\" viewBox=\"0 0 " << width << ' ' << height << "\" font-family=\"sans-serif\" font-size=\"12\">\n"
+    << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n<text x=\"" << width / 2
+    << "\" y=\"20\" text-anchor=\"middle\" font-size=\"15\">" << xml_escape(title) << "</text>\n";
 }
 
 }  // namespace
@@ -82,11 +85,7 @@ std::string render_mesh_svg(const std::vector<ColouredMesh>& bodies, const std::
                                 (height - 2 * margin - 20) / std::max(1e-9, hi_y - lo_y));
   std::ostringstream o;
   o.precision(5);
-  o << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << width << "\" height=\"" << height
-    << "\" viewBox=\"0 0 " << width << ' ' << height
-    << "\" font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%\" height=\"100%\" "
-    << "fill=\"white\"/>\n<text x=\"" << width / 2 << "\" y=\"20\" text-anchor=\"middle\" font-size=\"15\">"
-    << escape(title) << "</text>\n";
+  open_svg(o, width, height, title);
   for (const Face& f : faces) {
     o << "<polygon fill=\"" << f.fill << "\" stroke=\"" << f.fill << "\" stroke-width=\"0.4\" points=\"";
     for (const Vec3& v : f.p)
@@ -97,7 +96,7 @@ std::string render_mesh_svg(const std::vector<ColouredMesh>& bodies, const std::
   for (const ColouredMesh& b : bodies) {
     o << "<rect x=\"" << margin << "\" y=\"" << ly - 9 << "\" width=\"12\" height=\"10\" fill=\""
       << hex(b.rgb, 1.0) << "\" stroke=\"#444\"/><text x=\"" << margin + 16 << "\" y=\"" << ly << "\">"
-      << escape(b.label) << "</text>\n";
+      << xml_escape(b.label) << "</text>\n";
     ly -= 15;
   }
   o << "</svg>\n";
@@ -131,11 +130,7 @@ std::string render_tail_beat_svg(const std::vector<StoredFrame>& frames, const F
   const auto py = [&](double y) { return 20 + height / 2 - y * scale; };
   std::ostringstream o;
   o.precision(5);
-  o << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << width << "\" height=\"" << height
-    << "\" viewBox=\"0 0 " << width << ' ' << height
-    << "\" font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%\" height=\"100%\" "
-    << "fill=\"white\"/>\n<text x=\"" << width / 2 << "\" y=\"20\" text-anchor=\"middle\" font-size=\"15\">"
-    << escape(title) << "</text>\n";
+  open_svg(o, width, height, title);
   const double ry = half_body * 2.0 / 7.0;  // the default ellipsoid's 7 x 2 cm plan form
   o << "<ellipse cx=\"" << px(0) << "\" cy=\"" << py(0) << "\" rx=\"" << half_body * scale << "\" ry=\""
     << ry * scale << "\" fill=\"#e8e8e8\" stroke=\"#999\"/>\n";

@@ -9,6 +9,7 @@
 #include "json_reader.h"
 #include "mesh_files.h"
 #include "simulation.h"
+#include "svg_plot.h"
 #include "trajectory.h"
 
 namespace finforge {
@@ -25,23 +26,6 @@ std::string read_file(const fs::path& p) {
   return s.str();
 }
 
-std::string html(const std::string& s) {
-  std::string out;
-  for (const char c : s) {
-    if (c == '<')
-      out += "&lt;";
-    else if (c == '>')
-      out += "&gt;";
-    else if (c == '&')
-      out += "&amp;";
-    else if (c == '"')
-      out += "&quot;";
-    else
-      out += c;
-  }
-  return out;
-}
-
 std::string num(double v, int precision = 4) {
   std::ostringstream s;
   s.precision(precision);
@@ -50,7 +34,7 @@ std::string num(double v, int precision = 4) {
 }
 
 std::string svg_image(const std::string& svg, const std::string& alt) {
-  return "<img alt=\"" + html(alt) + "\" src=\"data:image/svg+xml;base64," + base64(svg) + "\">";
+  return "<img alt=\"" + xml_escape(alt) + "\" src=\"data:image/svg+xml;base64," + base64(svg) + "\">";
 }
 
 std::string design_rows(const FinDesign& d) {
@@ -60,7 +44,7 @@ std::string design_rows(const FinDesign& d) {
     << "<tr><td>Young's modulus</td><td>" << num(d.fin.youngs_modulus_pa / 1e6) << " MPa</td></tr>"
     << "<tr><td>stiffness K = E d h<sup>3</sup>/(12 l)</td><td>" << num(fin_stiffness(d.fin))
     << " N m</td></tr>"
-    << "<tr><td>material</td><td>" << html(d.fin.material_code.empty() ? "(none)" : d.fin.material_code)
+    << "<tr><td>material</td><td>" << xml_escape(d.fin.material_code.empty() ? "(none)" : d.fin.material_code)
     << "</td></tr><tr><td>gait</td><td>" << num(d.gait.frequency_hz) << " Hz, &plusmn;"
     << num(d.gait.amplitude_rad * 180 / 3.141592653589793) << "&deg;</td></tr>";
   return o.str();
@@ -72,10 +56,10 @@ std::string matches_table(const nlohmann::json& matches) {
        "<th>thickness mm (matched / printed)</th><th>predicted speed cm/s (min / nominal / max)</th></tr>\n";
   for (const auto& m : matches["matches"]) {
     const bool chosen = m["code"] == matches["chosen"];
-    o << "<tr" << (chosen ? " class=\"chosen\"" : "") << "><td>" << html(m["code"].get<std::string>()) << " "
-      << html(m["name"].get<std::string>()) << (chosen ? " (chosen)" : "") << "</td><td>"
+    o << "<tr" << (chosen ? " class=\"chosen\"" : "") << "><td>" << xml_escape(m["code"].get<std::string>())
+      << " " << xml_escape(m["name"].get<std::string>()) << (chosen ? " (chosen)" : "") << "</td><td>"
       << num(m["e_min_mpa"].get<double>()) << " &ndash; " << num(m["e_max_mpa"].get<double>()) << "</td><td>"
-      << html(m["provenance"].get<std::string>()) << "</td><td>"
+      << xml_escape(m["provenance"].get<std::string>()) << "</td><td>"
       << (m["contains_target"].get<bool>() ? "yes" : "no") << "</td><td>"
       << num(m.value("matched_thickness_mm", 0.0), 3) << " / " << num(m.value("printed_thickness_mm", 0.0), 3)
       << (m.contains("thickness_warning") ? " &#9888;" : "") << "</td><td>";
@@ -98,7 +82,7 @@ std::string file_links(const fs::path& dir) {
   std::sort(files.begin(), files.end());
   std::ostringstream o;
   o << "<ul class=\"files\">";
-  for (const auto& f : files) o << "<li><a href=\"" << html(f) << "\">" << html(f) << "</a></li>";
+  for (const auto& f : files) o << "<li><a href=\"" << xml_escape(f) << "\">" << xml_escape(f) << "</a></li>";
   o << "<li><a href=\"report.html\">report.html</a></li></ul>\n";
   return o.str();
 }
@@ -166,31 +150,31 @@ std::string write_pipeline_report(const PipelineDef& p, const std::string& dir_t
        "tr.chosen{background:#e6f2e6}img{max-width:100%;border:1px solid #ddd;margin:4px 0}"
        "pre{background:#f6f6f6;padding:8px;overflow-x:auto;font-size:12px}.warn{color:#8a4b00}"
        "ul.files{columns:2}</style></head><body>\n";
-  o << "<h1>finforge run</h1>\n<p>" << html(p.description) << "</p>\n<p>finforge " << FINFORGE_VERSION
+  o << "<h1>finforge run</h1>\n<p>" << xml_escape(p.description) << "</p>\n<p>finforge " << FINFORGE_VERSION
     << "; outputs in this folder (links at the end).</p>\n";
-  o << "<h2>1. Evolution</h2>\n<p>" << html(p.experiment.description) << "</p>\n<p>Best: <b>"
+  o << "<h2>1. Evolution</h2>\n<p>" << xml_escape(p.experiment.description) << "</p>\n<p>Best: <b>"
     << num(results["best"]["fitness_cm_s"].get<double>()) << " cm/s</b> with genes "
-    << html(results["best"]["genes"].dump()) << " (run " << results["best"]["run"] << " of "
+    << xml_escape(results["best"]["genes"].dump()) << " (run " << results["best"]["run"] << " of "
     << results["runs"].size() << ").</p>\n";
   o << svg_image(read_file(dir / "evolve" / "convergence.svg"), "convergence") << '\n';
   for (const auto& e : fs::directory_iterator(dir / "evolve"))
     if (e.path().filename().string().rfind("landscape_", 0) == 0)
       o << svg_image(read_file(e.path()), "landscape " + e.path().stem().string()) << '\n';
   o << "<details><summary>the experiment as run</summary><pre>"
-    << html(experiment_to_json(p.experiment).dump(2)) << "</pre></details>\n";
+    << xml_escape(experiment_to_json(p.experiment).dump(2)) << "</pre></details>\n";
   o << "<h2>2. Best design and its printable form</h2>\n<table><tr><th></th><th>evolved</th></tr>"
     << design_rows(best)
     << "</table>\n<table><tr><th></th><th>printable (match/printable_design.json)</th></tr>"
-    << design_rows(printable) << "</table>\n<p>" << html(printable.description) << "</p>\n";
+    << design_rows(printable) << "</table>\n<p>" << xml_escape(printable.description) << "</p>\n";
   o << "<h2>3. Material matches</h2>\n<p>Target " << num(matches["target_modulus_mpa"].get<double>())
-    << " MPa; ranked by " << html(matches.value("ranking", std::string("log distance")))
+    << " MPa; ranked by " << xml_escape(matches.value("ranking", std::string("log distance")))
     << ". Each speed range spans the material's modulus range (and, robust, the printer's thickness error). "
        "Provenance: published values are data-sheet ranges not checked against a current sheet; derived ones "
        "are "
        "Shore A proxies.</p>\n"
     << matches_table(matches);
   if (matches.contains("warning"))
-    o << "<p class=\"warn\">" << html(matches["warning"].get<std::string>()) << "</p>\n";
+    o << "<p class=\"warn\">" << xml_escape(matches["warning"].get<std::string>()) << "</p>\n";
   o << "<h2>4. The printable fin</h2>\n"
     << svg_image(fin_svg, "the exported fin") << "\n<p>"
     << "The fin prints as one continuous plate (its simulation segments leave no seam); the root tab clamps "
@@ -207,19 +191,20 @@ std::string write_pipeline_report(const PipelineDef& p, const std::string& dir_t
        "trials/plan.csv.</p>\n<table><tr><th>fin</th><th>material</th><th>predicted steady speed cm/s</th>"
        "<th>range</th><th>expected time s</th></tr>\n";
   for (const auto& f : plan["fins"])
-    o << "<tr><td>" << html(f["fin"].get<std::string>()) << "</td><td>"
-      << html(f["material"].get<std::string>()) << "</td><td>"
+    o << "<tr><td>" << xml_escape(f["fin"].get<std::string>()) << "</td><td>"
+      << xml_escape(f["material"].get<std::string>()) << "</td><td>"
       << num(f["predicted_speed_cm_s"].get<double>(), 3) << "</td><td>"
       << num(f["predicted_min_cm_s"].get<double>(), 3) << " &ndash; "
       << num(f["predicted_max_cm_s"].get<double>(), 3) << "</td><td>"
       << num(f["expected_time_s"].get<double>(), 3) << "</td></tr>\n";
-  o << "</table>\n<p>The reference fin: " << html(reference.description) << "</p>\n";
+  o << "</table>\n<p>The reference fin: " << xml_escape(reference.description) << "</p>\n";
   o << "<h2>7. Warnings</h2>\n<ul>";
   int warnings = 0;
   if (state.contains("warnings"))
     for (const auto& [stage, list] : state["warnings"].items())
       for (const auto& w : list)
-        o << "<li class=\"warn\">" << html(stage) << ": " << html(w.get<std::string>()) << "</li>",
+        o << "<li class=\"warn\">" << xml_escape(stage) << ": " << xml_escape(w.get<std::string>())
+          << "</li>",
             ++warnings;
   if (warnings == 0) o << "<li>none</li>";
   o << "</ul>\n<h2>8. Files</h2>\n" << file_links(dir);

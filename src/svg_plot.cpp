@@ -8,21 +8,6 @@
 namespace finforge {
 namespace {
 
-std::string escape(const std::string& s) {
-  std::string out;
-  for (const char c : s) {
-    if (c == '<')
-      out += "&lt;";
-    else if (c == '>')
-      out += "&gt;";
-    else if (c == '&')
-      out += "&amp;";
-    else
-      out += c;
-  }
-  return out;
-}
-
 // Rounded tick step giving about `count` ticks over [lo, hi].
 double nice_step(double lo, double hi, int count) {
   const double raw = (hi - lo) / count;
@@ -33,6 +18,23 @@ double nice_step(double lo, double hi, int count) {
 }
 
 }  // namespace
+
+std::string xml_escape(const std::string& text) {
+  std::string out;
+  for (const char c : text) {
+    if (c == '<')
+      out += "&lt;";
+    else if (c == '>')
+      out += "&gt;";
+    else if (c == '&')
+      out += "&amp;";
+    else if (c == '"')
+      out += "&quot;";
+    else
+      out += c;
+  }
+  return out;
+}
 
 std::string render_svg(const PlotSpec& spec) {
   const double left = 70, right = 20, top = 40, bottom = 55;
@@ -69,7 +71,7 @@ std::string render_svg(const PlotSpec& spec) {
     << "\" font-family=\"sans-serif\" font-size=\"12\">\n";
   o << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
   o << "<text x=\"" << spec.width / 2 << "\" y=\"22\" text-anchor=\"middle\" font-size=\"15\">"
-    << escape(spec.title) << "</text>\n";
+    << xml_escape(spec.title) << "</text>\n";
   o << "<rect x=\"" << left << "\" y=\"" << top << "\" width=\"" << w << "\" height=\"" << h
     << "\" fill=\"none\" stroke=\"#333\"/>\n";
   const double ys = nice_step(y_lo, y_hi, 6);
@@ -81,7 +83,7 @@ std::string render_svg(const PlotSpec& spec) {
   if (categorical) {
     for (std::size_t i = 0; i < spec.x_categories.size(); ++i)
       o << "<text x=\"" << left + (static_cast<double>(i) - x_lo) / (x_hi - x_lo) * w << "\" y=\""
-        << top + h + 16 << "\" text-anchor=\"middle\">" << escape(spec.x_categories[i]) << "</text>\n";
+        << top + h + 16 << "\" text-anchor=\"middle\">" << xml_escape(spec.x_categories[i]) << "</text>\n";
   } else if (spec.log_x) {
     for (double d = std::floor(x_lo); d <= std::ceil(x_hi); d += 1.0) {
       if (d < x_lo - 1e-9 || d > x_hi + 1e-9) continue;
@@ -100,9 +102,9 @@ std::string render_svg(const PlotSpec& spec) {
     }
   }
   o << "<text x=\"" << left + w / 2 << "\" y=\"" << spec.height - 12 << "\" text-anchor=\"middle\">"
-    << escape(spec.x_label) << "</text>\n";
+    << xml_escape(spec.x_label) << "</text>\n";
   o << "<text transform=\"translate(16," << top + h / 2 << ") rotate(-90)\" text-anchor=\"middle\">"
-    << escape(spec.y_label) << "</text>\n";
+    << xml_escape(spec.y_label) << "</text>\n";
   for (const auto& s : spec.series) {
     if (s.line && s.x.size() > 1) {
       o << "<polyline fill=\"none\" stroke=\"" << s.color << "\" stroke-width=\"2\" stroke-opacity=\""
@@ -135,7 +137,7 @@ std::string render_svg(const PlotSpec& spec) {
   for (const auto& s : spec.series) {
     if (s.label.empty()) continue;
     o << "<rect x=\"" << legend_x << "\" y=\"" << ly - 9 << "\" width=\"12\" height=\"10\" fill=\"" << s.color
-      << "\"/><text x=\"" << legend_x + 18 << "\" y=\"" << ly << "\">" << escape(s.label) << "</text>\n";
+      << "\"/><text x=\"" << legend_x + 18 << "\" y=\"" << ly << "\">" << xml_escape(s.label) << "</text>\n";
     ly += 16;
   }
   o << "</svg>\n";

@@ -28,4 +28,7 @@ struct PlotSpec {
 
 std::string render_svg(const PlotSpec& spec);
 
+// Text made safe inside XML/HTML elements and attribute values: & < > " escaped.
+std::string xml_escape(const std::string& text);
+
 }  // namespace finforge

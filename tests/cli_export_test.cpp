@@ -8,7 +8,6 @@
 namespace finforge {
 namespace {
 
-using testing_support::line_count;
 using testing_support::read_text;
 using testing_support::run_finforge;
 using testing_support::scratch_dir;
@@ -53,9 +52,7 @@ TEST_P(CliExportBadInput, OneLineErrorExitTwoNothingWritten) {
   const auto design = bound_design(dir, "d.json", GetParam().fin_edit);
   const auto out = dir / "out.file";
   const auto r = run_finforge("export " + design + " " + GetParam().flags + " --out " + out.string());
-  EXPECT_EQ(r.status, 2) << r.err;
-  EXPECT_EQ(line_count(r.err), 1) << r.err;
-  EXPECT_NE(r.err.find(GetParam().names), std::string::npos) << r.err;
+  EXPECT_ONE_LINE_ERROR(r, GetParam().names);
   EXPECT_FALSE(std::filesystem::exists(out));
   EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir), {}), 1);  // only the design
 }

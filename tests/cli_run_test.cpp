@@ -12,22 +12,10 @@
 namespace finforge {
 namespace {
 
-using testing_support::CommandResult;
 using testing_support::read_text;
 using testing_support::run_finforge;
+using testing_support::run_shell;
 using testing_support::scratch_dir;
-
-CommandResult shell(const std::string& command) {
-  CommandResult r;
-  FILE* pipe = ::popen((command + " 2>&1").c_str(), "r");
-  if (pipe == nullptr) return r;
-  std::array<char, 4096> buffer{};
-  std::size_t n = 0;
-  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) r.out.append(buffer.data(), n);
-  const int raw = ::pclose(pipe);
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  return r;
-}
 
 // The flags a root, offline, GPU-less machine needs (the environment's notes).
 std::string chromium(const std::filesystem::path& profile) {
@@ -37,13 +25,13 @@ std::string chromium(const std::filesystem::path& profile) {
 }
 
 void expect_report_loads_in_a_browser(const std::filesystem::path& dir) {
-  if (shell("command -v chromium").status != 0) {
+  if (run_shell("command -v chromium").status != 0) {
     if (std::getenv("FINFORGE_SKIP_BROWSER") != nullptr) GTEST_SKIP() << "CHROMIUM NOT INSTALLED";
     FAIL() << "chromium is not installed: run scripts/setup.sh (or FINFORGE_SKIP_BROWSER=1 to skip)";
   }
   const std::string url = "file://" + std::filesystem::absolute(dir / "report.html").string();
-  const auto dom = shell(chromium(dir.parent_path() / "chromium_dom") +
-                         "--enable-logging=stderr --v=0 --virtual-time-budget=5000 --dump-dom " + url);
+  const auto dom = run_shell(chromium(dir.parent_path() / "chromium_dom") +
+                             "--enable-logging=stderr --v=0 --virtual-time-budget=5000 --dump-dom " + url);
   ASSERT_EQ(dom.status, 0) << dom.out;
   const auto at = dom.out.find("data-images-decoded=\"");
   ASSERT_NE(at, std::string::npos) << "the page's load handler did not run";
@@ -55,8 +43,8 @@ void expect_report_loads_in_a_browser(const std::filesystem::path& dir) {
   for (const char* bad : {"Uncaught", ":CONSOLE", "Failed to load resource"})
     EXPECT_EQ(dom.out.find(bad), std::string::npos) << bad << "\n" << dom.out;
   const auto png = dir.parent_path() / "report.png";
-  const auto shot = shell(chromium(dir.parent_path() / "chromium_shot") +
-                          "--window-size=1100,4000 --screenshot=" + png.string() + " " + url);
+  const auto shot = run_shell(chromium(dir.parent_path() / "chromium_shot") +
+                              "--window-size=1100,4000 --screenshot=" + png.string() + " " + url);
   ASSERT_EQ(shot.status, 0) << shot.out;
   ASSERT_TRUE(std::filesystem::exists(png)) << shot.out;
   EXPECT_GT(std::filesystem::file_size(png), 50000u);
@@ -82,7 +70,7 @@ TEST(CliRun, DefaultRunEndsWithConsistentOutputsAndAReportThatLoadsInABrowser) {
   EXPECT_EQ(plan["fins"][0]["material"], material);
   EXPECT_EQ(plan["trials"].size(), 10u);
   // The exported STL has the printable design's size: the blade plus the 10 mm tab.
-  const auto info = shell("prusa-slicer --info " + (dir / "export" / "fin.stl").string());
+  const auto info = run_shell("prusa-slicer --info " + (dir / "export" / "fin.stl").string());
   const double length_mm = printable["fin"]["length_cm"].get<double>() * 10 + 10;
   const double height_mm = printable["fin"]["height_cm"].get<double>() * 10;
   auto value = [&](const std::string& key) {

@@ -14,12 +14,6 @@
 
 namespace finforge::testing_support {
 
-struct CommandResult {
-  int status = -1;
-  std::string out;
-  std::string err;
-};
-
 // `args` is appended to the binary's path as shell words.
 inline CommandResult run_finforge(const std::string& args) {
   static int counter = 0;
@@ -45,5 +39,13 @@ inline int line_count(const std::string& s) {
   for (const char c : s) lines += c == '\n';
   return lines;
 }
+
+// The bad-input contract: exit status 2 and one line on stderr that names `names`.
+#define EXPECT_ONE_LINE_ERROR(result, names)                                             \
+  do {                                                                                   \
+    EXPECT_EQ((result).status, 2) << (result).err;                                       \
+    EXPECT_EQ(::finforge::testing_support::line_count((result).err), 1) << (result).err; \
+    EXPECT_NE((result).err.find(names), std::string::npos) << (result).err;              \
+  } while (0)
 
 }  // namespace finforge::testing_support

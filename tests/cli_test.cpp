@@ -64,9 +64,7 @@ TEST_P(CliBadInput, OneLineErrorExitTwoNothingWritten) {
   const auto dir = scratch_dir("bad");
   const auto path = dir / "t.csv";
   const auto r = run_finforge(std::string("simulate ") + GetParam().args + " --trajectory " + path.string());
-  EXPECT_EQ(r.status, 2) << r.err;
-  EXPECT_EQ(line_count(r.err), 1) << r.err;
-  EXPECT_NE(r.err.find(GetParam().names), std::string::npos) << r.err;
+  EXPECT_ONE_LINE_ERROR(r, GetParam().names);
   EXPECT_FALSE(std::filesystem::exists(path));
   EXPECT_TRUE(std::filesystem::is_empty(dir));
 }

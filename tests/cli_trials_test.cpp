@@ -8,7 +8,6 @@
 namespace finforge {
 namespace {
 
-using testing_support::line_count;
 using testing_support::read_text;
 using testing_support::run_finforge;
 using testing_support::scratch_dir;
@@ -62,9 +61,7 @@ TEST_P(CliTrialsBadInput, OneLineErrorExitTwoNothingWritten) {
   std::string args = GetParam().args;
   for (std::size_t at; (at = args.find("DIR")) != std::string::npos;) args.replace(at, 3, dir.string());
   const auto r = run_finforge(args);
-  EXPECT_EQ(r.status, 2) << r.err;
-  EXPECT_EQ(line_count(r.err), 1) << r.err;
-  EXPECT_NE(r.err.find(GetParam().names), std::string::npos) << r.err;
+  EXPECT_ONE_LINE_ERROR(r, GetParam().names);
   EXPECT_FALSE(std::filesystem::exists(dir / "out"));
 }
 

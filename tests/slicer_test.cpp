@@ -14,27 +14,11 @@
 namespace finforge {
 namespace {
 
+using testing_support::run_shell;
 using testing_support::scratch_dir;
 
-struct Output {
-  int status = -1;
-  std::string text;
-};
-
-Output run(const std::string& command) {
-  Output o;
-  FILE* pipe = ::popen((command + " 2>&1").c_str(), "r");
-  if (pipe == nullptr) return o;
-  std::array<char, 4096> buffer{};
-  std::size_t n = 0;
-  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) o.text.append(buffer.data(), n);
-  const int raw = ::pclose(pipe);
-  o.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  return o;
-}
-
 bool slicer_present() {
-  return run("command -v prusa-slicer").status == 0;
+  return run_shell("command -v prusa-slicer").status == 0;
 }
 
 #define REQUIRE_SLICER()                                                                                   \
@@ -46,15 +30,15 @@ bool slicer_present() {
   } while (0)
 
 void expect_sliceable(const std::filesystem::path& file) {
-  const Output info = run("timeout 120 prusa-slicer --info " + file.string());
-  EXPECT_EQ(info.status, 0) << info.text;
-  EXPECT_NE(info.text.find("manifold = yes"), std::string::npos) << info.text;
-  EXPECT_EQ(info.text.find("manifold = no"), std::string::npos) << info.text;
+  const testing_support::CommandResult info = run_shell("timeout 120 prusa-slicer --info " + file.string());
+  EXPECT_EQ(info.status, 0) << info.out;
+  EXPECT_NE(info.out.find("manifold = yes"), std::string::npos) << info.out;
+  EXPECT_EQ(info.out.find("manifold = no"), std::string::npos) << info.out;
   const auto gcode = file.parent_path() / (file.stem().string() + ".gcode");
-  const Output slice =
-      run("timeout 300 prusa-slicer --export-gcode " + file.string() + " -o " + gcode.string());
-  EXPECT_EQ(slice.status, 0) << slice.text;
-  ASSERT_TRUE(std::filesystem::exists(gcode)) << slice.text;
+  const testing_support::CommandResult slice =
+      run_shell("timeout 300 prusa-slicer --export-gcode " + file.string() + " -o " + gcode.string());
+  EXPECT_EQ(slice.status, 0) << slice.out;
+  ASSERT_TRUE(std::filesystem::exists(gcode)) << slice.out;
   EXPECT_GT(std::filesystem::file_size(gcode), 10000u);
 }
 
