@@ -8,6 +8,8 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 add_compile_options(-Wall -Wextra)
+# Before find_package(CGAL): its config declares BUILD_TESTING with a default of OFF.
+include(CTest)
 
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
@@ -95,7 +97,6 @@ add_executable(finforge
 target_link_libraries(finforge PRIVATE finforge_sim finforge_evolve finforge_pipeline CLI11::CLI11)
 set_target_properties(finforge PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
-include(CTest)
 if(BUILD_TESTING)
   add_subdirectory(tests)
 endif()
