@@ -21,14 +21,7 @@ inline CommandResult run_finforge(const std::string& args) {
   const auto err_path =
       dir / ("finforge_cli_err_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
   const std::string command = std::string(FINFORGE_BINARY) + " " + args + " 2>" + err_path.string();
-  CommandResult r;
-  FILE* pipe = ::popen(command.c_str(), "r");
-  if (pipe == nullptr) return r;
-  std::array<char, 4096> buffer{};
-  std::size_t n = 0;
-  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) r.out.append(buffer.data(), n);
-  const int raw = ::pclose(pipe);
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  CommandResult r = capture_stdout(command);
   r.err = read_text(err_path);
   std::filesystem::remove(err_path);
   return r;

@@ -35,10 +35,10 @@ struct CommandResult {
   std::string err;  // run_shell: empty, stderr is in `out`
 };
 
-// Runs a shell command; stdout and stderr together in `out`.
-inline CommandResult run_shell(const std::string& command) {
+// Runs a shell command and keeps its stdout in `out`.
+inline CommandResult capture_stdout(const std::string& command) {
   CommandResult r;
-  FILE* pipe = ::popen((command + " 2>&1").c_str(), "r");
+  FILE* pipe = ::popen(command.c_str(), "r");
   if (pipe == nullptr) return r;
   std::array<char, 4096> buffer{};
   std::size_t n = 0;
@@ -46,6 +46,11 @@ inline CommandResult run_shell(const std::string& command) {
   const int raw = ::pclose(pipe);
   r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
   return r;
+}
+
+// Runs a shell command; stdout and stderr together in `out`.
+inline CommandResult run_shell(const std::string& command) {
+  return capture_stdout(command + " 2>&1");
 }
 
 }  // namespace finforge::testing_support
