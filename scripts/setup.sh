@@ -6,7 +6,9 @@ set -euo pipefail
 packages=(
   build-essential cmake pkg-config  # toolchain
   libode-dev                        # rigid-body dynamics (the simulator)
-  libeigen3-dev                     # small vector maths in the hydrodynamic force functions
+  libeigen3-dev                     # small vector maths: hydrodynamic forces, CMA-ES's covariance
+  libboost-dev                      # Boost.Math's normal quantile (CMA-ES's integer margin)
+  libpagmo-dev                      # pagmo2: the reference CMA-ES the tests compare ours with
   nlohmann-json3-dev                # design, experiment and result files
   libcli11-dev                      # the command line
   libcgal-dev                       # printable solids: booleans, manifold and orientation checks

@@ -13,8 +13,14 @@ namespace finforge {
 using Genes = std::vector<double>;
 
 struct Evaluation {
+  Evaluation() = default;
+  Evaluation(double fitness_, bool valid_, std::vector<double> objectives_ = {})
+      : fitness(fitness_), valid(valid_), objectives(std::move(objectives_)) {}
   double fitness = 0.0;  // meaningful only when valid
   bool valid = false;
+  // Multi-objective problems: every objective, each to be maximised (a problem negates the ones it
+  // minimises); fitness is objectives[0]. Empty for single-objective problems.
+  std::vector<double> objectives;
 };
 
 // Selection order: any valid evaluation beats any invalid one.
@@ -24,8 +30,14 @@ inline bool better(const Evaluation& a, const Evaluation& b) {
 }
 
 struct GeneBounds {
+  GeneBounds() = default;
+  GeneBounds(double lower_, double upper_, bool integer_ = false)
+      : lower(lower_), upper(upper_), integer(integer_) {}
   double lower = 0.0;
   double upper = 1.0;
+  // An integer gene: the problem reads it as floor(value), cells [k, k + 1) in gene units. Algorithms
+  // that adapt a distribution keep it from collapsing inside one cell.
+  bool integer = false;
 };
 
 class Problem {
@@ -45,6 +57,9 @@ struct Population {
   std::vector<Individual> members;
   int generation = 0;              // completed generations (hill climber: completed steps)
   std::size_t best_index() const;  // members must not be empty
+  // What an algorithm adapts besides the members (CMA-ES: mean, step size, paths, covariance), as
+  // plain numbers so that a checkpoint restores it exactly. Empty for the hill climber and the GA.
+  std::vector<double> strategy;
 };
 
 // How a mutated gene that leaves its bounds is brought back: reflected at the bound it crossed
@@ -79,7 +94,8 @@ class Algorithm {
   virtual ~Algorithm() = default;
   // Genes to evaluate to start a run (uniform within the bounds).
   virtual std::vector<Genes> initial(const std::vector<GeneBounds>& bounds) = 0;
-  // Genes to evaluate next, given the run's current population.
+  // Genes to evaluate next, given the run's current population; none when the run has finished early
+  // (accept then returns the population unchanged, one generation on).
   virtual std::vector<Genes> propose(const Population& current, const std::vector<GeneBounds>& bounds) = 0;
   // The next population from the current one and the evaluated proposals (in proposal order).
   virtual Population accept(const Population& current, std::vector<Individual> evaluated) const = 0;
