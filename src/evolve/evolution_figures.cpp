@@ -10,6 +10,44 @@
 
 namespace finforge {
 
+namespace {
+
+// NSGA-II rows carry every objective; the figures show the first, in its sense (best = max or min).
+struct ValueAxis {
+  std::size_t count = 1;  // value columns per history row
+  double sense = 1.0;     // -1: a minimised objective
+  std::string label = "speed (cm/s)";
+};
+
+ValueAxis value_axis(const ExperimentDef& e) {
+  if (e.algorithm != AlgorithmKind::kNsga2) return {};
+  const ObjectiveInfo& first = objective_info(e.objectives.front());
+  return {e.objectives.size(), first.maximise ? 1.0 : -1.0, first.column};
+}
+
+// One scatter per gene: every valid evaluation's value against that gene.
+void write_landscapes(const ExperimentDef& e, const std::vector<std::vector<double>>& rows,
+                      const std::string& value_label, const std::filesystem::path& dir) {
+  const std::size_t n_genes = e.genes.size();
+  // A deterministic thinning keeps the SVG small on long runs.
+  const std::size_t stride = std::max<std::size_t>(1, rows.size() / 20000);
+  for (std::size_t g = 0; g < n_genes; ++g) {
+    PlotSeries points{"", {}, {}, {}, "#2ca02c", false, 1.6, 0.35};
+    for (std::size_t i = 0; i < rows.size(); i += stride) {
+      points.x.push_back(rows[i][g]);
+      points.y.push_back(rows[i][n_genes]);
+    }
+    PlotSpec spec;
+    spec.title = "Fitness landscape: " + e.genes[g].name;
+    spec.x_label = e.genes[g].name;
+    spec.y_label = value_label;
+    spec.series = {points};
+    write_file_atomically((dir / ("landscape_" + e.genes[g].name + ".svg")).string(), render_svg(spec));
+  }
+}
+
+}  // namespace
+
 void write_evolution_figures(const ExperimentDef& e, const std::string& history_csv,
                              const std::string& out_dir) {
   std::ifstream in(history_csv);
@@ -18,6 +56,9 @@ void write_evolution_figures(const ExperimentDef& e, const std::string& history_
   const std::size_t n_genes = e.genes.size();
   const int generations =
       (e.algorithm == AlgorithmKind::kHillClimber ? e.evaluations - 1 : e.generations) + 1;
+  const ValueAxis axis = value_axis(e);
+  const std::size_t n_values = axis.count;
+  const double sense = axis.sense;
   const double lowest = -std::numeric_limits<double>::infinity();
   std::vector<std::vector<double>> best_so_far(e.runs, std::vector<double>(generations, lowest));
   std::vector<std::vector<double>> gen_sum(e.runs, std::vector<double>(generations, 0.0));
@@ -30,16 +71,16 @@ void write_evolution_figures(const ExperimentDef& e, const std::string& history_
     std::vector<std::string> cells;
     while (std::getline(s, cell, ',')) cells.push_back(cell);
     if (line.back() == ',') cells.push_back("");
-    if (cells.size() != 5 + n_genes || cells.back() != "1") continue;
+    if (cells.size() != 4 + n_genes + n_values || cells.back() != "1") continue;
     const int run = std::stoi(cells[0]), gen = std::stoi(cells[1]);
-    const double fitness = std::stod(cells[3 + n_genes]);
+    const double fitness = sense * std::stod(cells[3 + n_genes]);
     if (run < 0 || run >= e.runs || gen < 0 || gen >= generations) continue;
     best_so_far[run][gen] = std::max(best_so_far[run][gen], fitness);
     gen_sum[run][gen] += fitness;
     ++gen_count[run][gen];
     std::vector<double> row(n_genes + 1);
     for (std::size_t g = 0; g < n_genes; ++g) row[g] = std::stod(cells[3 + g]);
-    row[n_genes] = fitness;
+    row[n_genes] = sense * fitness;
     rows.push_back(std::move(row));
   }
 
@@ -59,35 +100,21 @@ void write_evolution_figures(const ExperimentDef& e, const std::string& history_
     }
     if (counted == 0) continue;
     best.x.push_back(g);
-    best.y.push_back(b / counted);
+    best.y.push_back(sense * b / counted);
     mean.x.push_back(g);
-    mean.y.push_back(m / counted);
+    mean.y.push_back(sense * m / counted);
   }
   const bool hill = e.algorithm == AlgorithmKind::kHillClimber;
   PlotSpec convergence;
   convergence.title = "Convergence over " + std::to_string(e.runs) + " runs";
   convergence.x_label = hill ? "evaluation" : "generation";
-  convergence.y_label = "speed (cm/s)";
+  convergence.y_label = axis.label;
   convergence.series = {best};
   if (!hill) convergence.series.push_back(mean);
   const std::filesystem::path dir(out_dir);
   write_file_atomically((dir / "convergence.svg").string(), render_svg(convergence));
 
-  // A deterministic thinning keeps the SVG small on long runs.
-  const std::size_t stride = std::max<std::size_t>(1, rows.size() / 20000);
-  for (std::size_t g = 0; g < n_genes; ++g) {
-    PlotSeries points{"", {}, {}, {}, "#2ca02c", false, 1.6, 0.35};
-    for (std::size_t i = 0; i < rows.size(); i += stride) {
-      points.x.push_back(rows[i][g]);
-      points.y.push_back(rows[i][n_genes]);
-    }
-    PlotSpec spec;
-    spec.title = "Fitness landscape: " + e.genes[g].name;
-    spec.x_label = e.genes[g].name;
-    spec.y_label = "speed (cm/s)";
-    spec.series = {points};
-    write_file_atomically((dir / ("landscape_" + e.genes[g].name + ".svg")).string(), render_svg(spec));
-  }
+  write_landscapes(e, rows, axis.label, dir);
 }
 
 }  // namespace finforge

@@ -11,7 +11,9 @@
 #include "core/json_reader.h"
 #include "core/output_lock.h"
 #include "evolve/evolution_figures.h"
+#include "evolve/pareto_outputs.h"
 #include "optim/batch_evaluator.h"
+#include "optim/cmaes.h"
 #include "optim/lockstep.h"
 #include "sim/design_io.h"
 
@@ -27,35 +29,60 @@ struct Runs {
   std::vector<LockstepRun> lockstep;
 };
 
+// Objectives and the strategy only where an algorithm has them, so GA and hill-climber checkpoints
+// keep their form.
 nlohmann::json population_to_json(const Population& p) {
   nlohmann::json members = nlohmann::json::array();
-  for (const auto& m : p.members)
-    members.push_back({{"genes", m.genes}, {"fitness", m.evaluation.fitness}, {"valid", m.evaluation.valid}});
-  return {{"generation", p.generation}, {"members", members}};
+  for (const auto& m : p.members) {
+    nlohmann::json j = {{"genes", m.genes}, {"fitness", m.evaluation.fitness}, {"valid", m.evaluation.valid}};
+    if (!m.evaluation.objectives.empty()) j["objectives"] = m.evaluation.objectives;
+    members.push_back(j);
+  }
+  nlohmann::json out = {{"generation", p.generation}, {"members", members}};
+  if (!p.strategy.empty()) out["strategy"] = p.strategy;
+  return out;
 }
 
 Population population_from_json(const nlohmann::json& j) {
   Population p;
   p.generation = j.at("generation").get<int>();
   for (const auto& m : j.at("members"))
-    p.members.push_back(
-        {m.at("genes").get<Genes>(), {m.at("fitness").get<double>(), m.at("valid").get<bool>()}});
+    p.members.push_back({m.at("genes").get<Genes>(),
+                         {m.at("fitness").get<double>(), m.at("valid").get<bool>(),
+                          m.value("objectives", std::vector<double>{})}});
+  p.strategy = j.value("strategy", std::vector<double>{});
   return p;
+}
+
+bool multi_objective(const ExperimentDef& e) {
+  return e.algorithm == AlgorithmKind::kNsga2;
 }
 
 std::string history_header(const ExperimentDef& e) {
   std::string h = "run,generation,individual";
   for (const auto& g : e.genes) h += "," + g.name;
-  return h + ",fitness_cm_s,valid\n";
+  if (!multi_objective(e)) return h + ",fitness_cm_s,valid\n";
+  for (const auto kind : e.objectives) h += "," + objective_info(kind).column;
+  return h + ",valid\n";
 }
 
-void append_history(std::ostream& out, int run, int generation, const std::vector<Individual>& evaluated) {
+void append_history(std::ostream& out, const ExperimentDef& e, int run, int generation,
+                    const std::vector<Individual>& evaluated) {
   for (std::size_t i = 0; i < evaluated.size(); ++i) {
+    const Evaluation& ev = evaluated[i].evaluation;
     out << run << ',' << generation << ',' << i;
     for (const double g : evaluated[i].genes) out << ',' << g;
-    out << ',';
-    if (evaluated[i].evaluation.valid) out << evaluated[i].evaluation.fitness;
-    out << ',' << (evaluated[i].evaluation.valid ? 1 : 0) << '\n';
+    if (!multi_objective(e)) {
+      out << ',';
+      if (ev.valid) out << ev.fitness;
+    } else {
+      const std::vector<double> values = objectives_in_units(e, ev);
+      for (std::size_t k = 0; k < e.objectives.size(); ++k) {
+        out << ',';
+        if (ev.valid) out << values[k];
+      }
+    }
+    out << ',' << (ev.valid ? 1 : 0) << '\n';
   }
 }
 
@@ -90,7 +117,8 @@ int resume_from(const fs::path& checkpoint_path, const fs::path& history_path, c
 }
 
 void write_checkpoint(const fs::path& path, const nlohmann::json& experiment_json, int generation,
-                      long evaluations, const fs::path& history_path, const Runs& runs) {
+                      long evaluations, const fs::path& history_path, const Runs& runs,
+                      const ParetoLog* pareto) {
   nlohmann::json cp = {{"format", kCheckpointFormat},
                        {"experiment", experiment_json},
                        {"generation", generation},
@@ -100,6 +128,7 @@ void write_checkpoint(const fs::path& path, const nlohmann::json& experiment_jso
   for (std::size_t r = 0; r < runs.lockstep.size(); ++r)
     cp["runs"].push_back({{"engine", runs.algorithms[r]->engine().state()},
                           {"population", population_to_json(runs.lockstep[r].population)}});
+  if (pareto != nullptr) cp["pareto"] = pareto->checkpoint();
   write_file_atomically(path.string(), cp.dump());
 }
 
@@ -126,17 +155,33 @@ EvolutionResult collect_result(const ExperimentDef& e, const Runs& runs, long ev
   return result;
 }
 
+// CMA-ES: where each run's strategy ended and why.
+nlohmann::json cmaes_summary(const Population& p, const std::vector<GeneBounds>& bounds) {
+  const CmaesSummary s = summarize_cmaes(p, bounds);
+  return {{"population", s.lambda},
+          {"restarts", s.restarts},
+          {"finished_early", s.finished},
+          {"last_stop", to_string(s.last_stop)},
+          {"step_fraction", s.sigma}};
+}
+
 void write_results(const ExperimentDef& e, const nlohmann::json& experiment_json,
-                   const EvolutionResult& result, const fs::path& dir) {
+                   const EvolutionResult& result, const Runs& runs, const ParetoLog* pareto,
+                   const fs::path& dir) {
   nlohmann::json out = {{"experiment", experiment_json},
                         {"evaluations", result.evaluations},
                         {"runs", nlohmann::json::array()}};
-  for (const auto& run : result.runs)
+  const std::vector<GeneBounds> bounds = FinProblem(e).bounds();
+  for (const auto& run : result.runs) {
     out["runs"].push_back({{"run", run.run},
                            {"seed", run.seed},
                            {"best_fitness_cm_s", run.best.evaluation.fitness},
                            {"best_valid", run.best.evaluation.valid},
                            {"best_genes", genes_to_json(e, run.best.genes)}});
+    if (e.algorithm == AlgorithmKind::kCmaes)
+      out["runs"].back()["cmaes"] = cmaes_summary(runs.lockstep[run.run].population, bounds);
+  }
+  if (pareto != nullptr) pareto->finish(runs.lockstep, out);
   const FinDesign best_design = apply_genes(e, result.best.best.genes);
   out["best"] = {{"run", result.best.run},
                  {"fitness_cm_s", result.best.best.evaluation.fitness},
@@ -149,6 +194,26 @@ void write_results(const ExperimentDef& e, const nlohmann::json& experiment_json
                           (e.description.empty() ? std::string("an evolution") : e.description) + " (run " +
                           std::to_string(result.best.run) + ")";
   write_design_file((dir / "best_design.json").string(), described);
+}
+
+bool numbers(const nlohmann::json& list) {
+  return list.is_array() &&
+         std::all_of(list.begin(), list.end(), [](const auto& v) { return v.is_number(); });
+}
+
+// CMA-ES: its strategy must decode; NSGA-II: the front files' sizes and the reference point.
+template <typename Corrupt>
+void check_strategy(const nlohmann::json& pop, const ExperimentDef& e, const Corrupt& corrupt) {
+  if (e.algorithm != AlgorithmKind::kCmaes) return;
+  const auto& strategy = pop.value("strategy", nlohmann::json());
+  if (!numbers(strategy)) throw corrupt("a CMA-ES run has no strategy");
+  Population probe;
+  probe.strategy = strategy.get<std::vector<double>>();
+  try {
+    summarize_cmaes(probe, FinProblem(e).bounds());
+  } catch (const std::invalid_argument& err) {
+    throw corrupt(err.what());
+  }
 }
 
 }  // namespace
@@ -169,6 +234,14 @@ void validate_checkpoint(const nlohmann::json& cp, const ExperimentDef& e, const
   if (!runs.is_array() || runs.size() != static_cast<std::size_t>(e.runs))
     throw corrupt("runs: " + std::to_string(runs.is_array() ? runs.size() : 0) + " entries (expected " +
                   std::to_string(e.runs) + ")");
+  if (e.algorithm == AlgorithmKind::kNsga2) {
+    const auto& p = cp.value("pareto", nlohmann::json());
+    if (!p.is_object() || !p.value("fronts_bytes", nlohmann::json()).is_number_unsigned() ||
+        !p.value("archive", nlohmann::json()).is_array() ||
+        !p.value("hypervolume_bytes", nlohmann::json()).is_number_unsigned() ||
+        !numbers(p.value("reference", nlohmann::json())) || p["reference"].size() != e.objectives.size())
+      throw corrupt("pareto: no front sizes or reference point");
+  }
   for (const auto& run : runs) {
     if (!run.is_object() || !run.contains("engine") || !run["engine"].is_string())
       throw corrupt("a run has no engine");
@@ -191,7 +264,13 @@ void validate_checkpoint(const nlohmann::json& cp, const ExperimentDef& e, const
       if (!m.value("fitness", nlohmann::json()).is_number() ||
           !m.value("valid", nlohmann::json()).is_boolean())
         throw corrupt("a member has no fitness");
+      const auto& objectives = m.value("objectives", nlohmann::json::array());
+      const bool valid = m.value("valid", false);
+      if (!numbers(objectives) ||
+          (e.algorithm == AlgorithmKind::kNsga2 && valid && objectives.size() != e.objectives.size()))
+        throw corrupt("a member has not " + std::to_string(e.objectives.size()) + " numeric objectives");
     }
+    check_strategy(pop, e, corrupt);
   }
 }
 
@@ -221,10 +300,14 @@ EvolutionResult run_evolution(const ExperimentDef& e, const EvolutionOptions& op
   long evaluations = 0;
 
   const nlohmann::json experiment_json = experiment_to_json(e);
+  std::unique_ptr<ParetoLog> pareto;
+  if (multi_objective(e)) pareto = std::make_unique<ParetoLog>(e, dir);
   if (options.resume && fs::exists(checkpoint_path)) {
     next_generation = resume_from(checkpoint_path, history_path, e, runs, evaluations);
+    if (pareto) pareto->resume(read_json_file(checkpoint_path.string()));
   } else {
     write_file_atomically(history_path.string(), history_header(e));
+    if (pareto) pareto->start();
     std::error_code ignored;
     fs::remove(checkpoint_path, ignored);
   }
@@ -238,11 +321,13 @@ EvolutionResult run_evolution(const ExperimentDef& e, const EvolutionOptions& op
   for (int gen = next_generation; gen <= total_generations; ++gen) {
     evaluations += static_cast<long>(step_generation(runs.lockstep, gen, bounds, evaluator,
                                                      [&](int run, const std::vector<Individual>& evaluated) {
-                                                       append_history(history, run, gen, evaluated);
+                                                       append_history(history, e, run, gen, evaluated);
+                                                       if (pareto) pareto->add_evaluated(run, evaluated);
                                                      }));
     history.flush();
     if (!history) throw std::runtime_error(history_path.string() + ": write failed");
-    write_checkpoint(checkpoint_path, experiment_json, gen, evaluations, history_path, runs);
+    if (pareto) pareto->after_generation(gen, runs.lockstep);
+    write_checkpoint(checkpoint_path, experiment_json, gen, evaluations, history_path, runs, pareto.get());
 
     progress.evaluations_done = evaluations;
     progress.generation = gen;
@@ -255,7 +340,7 @@ EvolutionResult run_evolution(const ExperimentDef& e, const EvolutionOptions& op
 
   EvolutionResult result = collect_result(e, runs, evaluations, evaluator.simulations());
   result.wall_s = elapsed_s();
-  write_results(e, experiment_json, result, dir);
+  write_results(e, experiment_json, result, runs, pareto.get(), dir);
   write_evolution_figures(e, history_path.string(), options.out_dir);
   return result;
 }

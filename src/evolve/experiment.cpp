@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "core/json_reader.h"
+#include "evolve/experiment_algorithms.h"
 #include "materials/material_database.h"
 #include "sim/design_io.h"
 #include "sim/simulation.h"
@@ -34,7 +35,7 @@ std::vector<PrintableChoice> printable_choices(const std::vector<std::string>& c
     if (wanted)
       out.push_back({m->code, m->nominal_modulus_pa(), m->nominal_density_kg_m3(),
                      m->poisson_ratio ? m->poisson_ratio->value : 0.0,
-                     m->loss_factor ? m->loss_factor->value : 0.0});
+                     m->loss_factor ? m->loss_factor->value : 0.0, m->modulus_pa->min, m->modulus_pa->max});
   }
   for (std::size_t i = 0; i < codes.size(); ++i) {
     const Material& m = db.at(codes[i], field + "[" + std::to_string(i) + "]");
@@ -74,38 +75,8 @@ const std::vector<std::string>& known_gene_names() {
 
 void validate(const ExperimentDef& e) {
   if (e.runs < 1 || e.runs > 100000) reject("runs", std::to_string(e.runs), "1 .. 100000");
-  if (e.algorithm == AlgorithmKind::kHillClimber && (e.evaluations < 1 || e.evaluations > 10000000))
-    reject("evaluations", std::to_string(e.evaluations), "1 .. 10000000");
-  if (e.algorithm == AlgorithmKind::kGenetic) {
-    if (e.population < 2 || e.population > 100000)
-      reject("population", std::to_string(e.population), "2 .. 100000");
-    if (e.generations < 0 || e.generations > 100000)
-      reject("generations", std::to_string(e.generations), "0 .. 100000");
-    if (e.tournament_size < 1 || e.tournament_size > e.population)
-      reject("tournament_size", std::to_string(e.tournament_size), "1 .. population");
-  }
-  if (!(e.elite_fraction >= 0 && e.elite_fraction < 1))
-    reject("elite_fraction", str(e.elite_fraction), "0 .. <1");
-  if (!(e.crossover_rate >= 0 && e.crossover_rate <= 1))
-    reject("crossover_rate", str(e.crossover_rate), "0 .. 1");
-  if (!(e.mutation_rate >= 0 && e.mutation_rate <= 1))
-    reject("mutation_rate", str(e.mutation_rate), "0 .. 1");
   if (e.genes.empty()) throw InputError("genes: [] is empty (expected at least one gene)");
-  // Sizes that would run for weeks or exhaust memory are refused up front, with the count.
-  const double members =
-      static_cast<double>(e.runs) * (e.algorithm == AlgorithmKind::kGenetic ? e.population : 1);
-  if (members > 1e6)
-    reject("runs", std::to_string(e.runs),
-           "runs x population <= 1000000, the members held in memory at once");
-  const double planned =
-      static_cast<double>(e.runs) * (e.algorithm == AlgorithmKind::kGenetic
-                                         ? static_cast<double>(e.population) * (e.generations + 1.0)
-                                         : e.evaluations);
-  if (planned > 1e8)
-    throw InputError(
-        "experiment: " + str(planned) +
-        " evaluations planned (expected at most 1e8, about a week on 2 cores: fewer runs, a smaller "
-        "population or fewer generations)");
+  validate_algorithm_settings(e);
   const auto& known = known_gene_names();
   for (std::size_t i = 0; i < e.genes.size(); ++i) {
     const GeneDef& g = e.genes[i];
@@ -141,21 +112,6 @@ void validate(const ExperimentDef& e) {
 }
 
 namespace {
-
-// Reads a string key that names one of a few choices; `expected` lists them for the error.
-template <typename Enum>
-void read_choice(JsonObjectReader& r, const std::string& key,
-                 const std::vector<std::pair<std::string, Enum>>& choices, const std::string& expected,
-                 Enum& out) {
-  std::string text;
-  if (!r.string(key, text)) return;
-  for (const auto& [name, value] : choices)
-    if (text == name) {
-      out = value;
-      return;
-    }
-  throw InputError(r.field(key) + ": '" + text + "' is not known (expected " + expected + ")");
-}
 
 void read_genes(JsonObjectReader& r, ExperimentDef& e) {
   const nlohmann::json* genes = r.child("genes");
@@ -215,9 +171,6 @@ ExperimentDef experiment_from_json(const nlohmann::json& document, const std::st
   ExperimentDef e;
   JsonObjectReader r(document, source);
   r.string("description", e.description);
-  read_choice<AlgorithmKind>(
-      r, "algorithm", {{"hill_climber", AlgorithmKind::kHillClimber}, {"genetic", AlgorithmKind::kGenetic}},
-      "hill_climber or genetic", e.algorithm);
   r.integer("runs", e.runs);
   long long seed = 1;
   if (r.integer("seed", seed)) {
@@ -225,22 +178,13 @@ ExperimentDef experiment_from_json(const nlohmann::json& document, const std::st
       throw InputError(r.field("seed") + ": " + std::to_string(seed) + " is out of range (expected >= 0)");
     e.seed = static_cast<std::uint64_t>(seed);
   }
-  r.integer("evaluations", e.evaluations);
-  r.integer("population", e.population);
-  r.integer("generations", e.generations);
-  r.integer("tournament_size", e.tournament_size);
-  r.number("elite_fraction", e.elite_fraction);
-  r.number("crossover_rate", e.crossover_rate);
-  r.number("mutation_rate", e.mutation_rate);
-  read_choice<BoundsRule>(r, "bounds_rule",
-                          {{"reflect", BoundsRule::kReflect}, {"clamp", BoundsRule::kClamp}},
-                          "reflect or clamp", e.bounds_rule);
   read_choice<FitnessKind>(
       r, "fitness", {{"mean_speed", FitnessKind::kMeanSpeed}, {"steady_speed", FitnessKind::kSteadySpeed}},
       "mean_speed or steady_speed", e.fitness);
   read_genes(r, e);
   r.number("fixed_area_cm2", e.fixed_area_m2, 1e-4);
   read_printable(r, e);
+  read_algorithm_settings(r, e);
   read_base_design(r, source, base_dir, e);
   r.reject_unknown_keys();
   try {
@@ -258,20 +202,9 @@ ExperimentDef read_experiment_file(const std::string& path) {
 nlohmann::json experiment_to_json(const ExperimentDef& e) {
   nlohmann::json j;
   j["description"] = e.description;
-  j["algorithm"] = e.algorithm == AlgorithmKind::kHillClimber ? "hill_climber" : "genetic";
   j["runs"] = e.runs;
   j["seed"] = e.seed;
-  if (e.algorithm == AlgorithmKind::kHillClimber) {
-    j["evaluations"] = e.evaluations;
-  } else {
-    j["population"] = e.population;
-    j["generations"] = e.generations;
-    j["tournament_size"] = e.tournament_size;
-    j["elite_fraction"] = e.elite_fraction;
-    j["crossover_rate"] = e.crossover_rate;
-    j["mutation_rate"] = e.mutation_rate;
-  }
-  j["bounds_rule"] = e.bounds_rule == BoundsRule::kReflect ? "reflect" : "clamp";
+  write_algorithm_settings(e, j);
   j["fitness"] = e.fitness == FitnessKind::kMeanSpeed ? "mean_speed" : "steady_speed";
   j["genes"] = nlohmann::json::array();
   for (const auto& g : e.genes)
@@ -325,9 +258,34 @@ FinDesign apply_genes(const ExperimentDef& e, const Genes& genes) {
 
 std::vector<GeneBounds> FinProblem::bounds() const {
   std::vector<GeneBounds> b;
-  for (const auto& g : experiment_.genes) b.push_back({g.min, g.max});
+  for (const auto& g : experiment_.genes) b.push_back({g.min, g.max, g.name == "material"});
   return b;
 }
+
+namespace {
+
+// The lowest mean speed of the design at its material's modulus bounds and nominal value, cm/s;
+// NaN when one of them does not simulate.
+double worst_case_speed_cm_s(const ExperimentDef& e, const Genes& genes, const FinDesign& design,
+                             const SimulationResult& nominal) {
+  double worst = nominal.mean_speed_m_s;
+  for (std::size_t i = 0; i < e.genes.size(); ++i) {
+    if (e.genes[i].name != "material") continue;
+    const double last = static_cast<double>(e.materials.size() - 1);
+    const PrintableChoice& m =
+        e.materials[static_cast<std::size_t>(std::clamp(std::floor(genes[i]), 0.0, last))];
+    for (const double modulus : {m.modulus_min_pa, m.modulus_max_pa}) {
+      FinDesign shifted = design;
+      shifted.fin.youngs_modulus_pa = modulus;
+      const SimulationResult r = simulate(make_model(shifted));
+      if (!r.valid) return std::nan("");
+      worst = std::min(worst, r.mean_speed_m_s);
+    }
+  }
+  return worst * 100.0;
+}
+
+}  // namespace
 
 Evaluation FinProblem::evaluate(const Genes& genes) const {
   const FinDesign design = apply_genes(experiment_, genes);
@@ -338,33 +296,30 @@ Evaluation FinProblem::evaluate(const Genes& genes) const {
   }
   const SimulationResult r = simulate(make_model(design));
   if (!r.valid) return {0.0, false};
-  const double speed = experiment_.fitness == FitnessKind::kMeanSpeed ? r.mean_speed_m_s : r.steady_speed_m_s;
-  return {speed * 100.0, true};
+  if (experiment_.algorithm != AlgorithmKind::kNsga2) {
+    const double speed =
+        experiment_.fitness == FitnessKind::kMeanSpeed ? r.mean_speed_m_s : r.steady_speed_m_s;
+    return {speed * 100.0, true};
+  }
+  std::vector<double> objectives;
+  for (const ObjectiveKind kind : experiment_.objectives) {
+    const double value = kind == ObjectiveKind::kWorstCaseSpeed
+                             ? worst_case_speed_cm_s(experiment_, genes, design, r)
+                             : objective_value(kind, design, r);
+    // A fish that does not move forward has no cost of transport: ranked behind every valid design.
+    if (!std::isfinite(value) || (kind == ObjectiveKind::kCostOfTransport && !(r.mean_speed_m_s > 0)))
+      return {0.0, false};
+    objectives.push_back(objective_info(kind).maximise ? value : -value);
+  }
+  return {objectives.front(), true, objectives};
 }
 
-std::unique_ptr<Algorithm> make_algorithm(const ExperimentDef& e, int run) {
-  const std::uint64_t seed = derive_run_seed(e.seed, run);
-  std::vector<double> variance;
-  for (const auto& g : e.genes) variance.push_back(g.mutation_variance);
-  if (e.algorithm == AlgorithmKind::kHillClimber)
-    return std::make_unique<HillClimber>(HillClimberParams{e.evaluations, variance, e.bounds_rule}, seed);
-  GeneticParams p;
-  p.population = e.population;
-  p.generations = e.generations;
-  p.tournament_size = e.tournament_size;
-  p.elite_fraction = e.elite_fraction;
-  p.crossover_rate = e.crossover_rate;
-  p.mutation_rate = e.mutation_rate;
-  p.mutation_variance = variance;
-  p.bounds_rule = e.bounds_rule;
-  return std::make_unique<GeneticAlgorithm>(p, seed);
-}
-
-long planned_evaluations(const ExperimentDef& e) {
-  if (e.algorithm == AlgorithmKind::kHillClimber) return static_cast<long>(e.runs) * e.evaluations;
-  const long elites = elite_count(e.elite_fraction, e.population);
-  return static_cast<long>(e.runs) *
-         (e.population + static_cast<long>(e.generations) * (e.population - elites));
+std::vector<double> objectives_in_units(const ExperimentDef& e, const Evaluation& evaluation) {
+  std::vector<double> out;
+  for (std::size_t i = 0; i < e.objectives.size() && i < evaluation.objectives.size(); ++i)
+    out.push_back(objective_info(e.objectives[i]).maximise ? evaluation.objectives[i]
+                                                           : -evaluation.objectives[i]);
+  return out;
 }
 
 }  // namespace finforge

@@ -3,12 +3,21 @@
 // Experiment file (JSON), every key but "genes" optional:
 // {
 //   "description": "...",
-//   "algorithm": "hill_climber" | "genetic",
+//   "algorithm": "hill_climber" | "genetic" | "cmaes" | "nsga2",
 //   "runs": 30, "seed": 1,
 //   "evaluations": 100,                      // hill climber: per run, the first included
-//   "population": 125, "generations": 100,   // genetic
+//   "population": 125, "generations": 100,   // genetic, cmaes (lambda; default 4 + 3 ln n), nsga2 (40)
 //   "tournament_size": 3, "elite_fraction": 0.1, "crossover_rate": 0.0, "mutation_rate": 1.0,
-//   "bounds_rule": "reflect" | "clamp",
+//   "bounds_rule": "reflect" | "clamp",      // hill climber and genetic
+//   "initial_step_fraction": 0.3,            // cmaes: sigma0, a fraction of each gene's range
+//   "restarts": 0,                           // cmaes: IPOP restarts, each doubling the population
+//   "tolerance_x_fraction": 1e-11,           // cmaes: stop when the spread is below this fraction
+//   "tolerance_fitness": 1e-12,              // cmaes: ... or the recent best fitness spans less
+//   "crossover_eta": 20, "mutation_eta": 20, // nsga2: SBX and polynomial mutation indices;
+//                                            // crossover_rate defaults to 0.9, mutation_rate to 1/genes
+//   "objectives": ["mean_speed", "mean_servo_power"],  // nsga2: two or more, see objectives.h
+//   "hypervolume_reference": {"mean_speed": 0, "mean_servo_power": 0.05},  // nsga2, objective units;
+//                                            // default: 0 for speeds, generation 0's worst otherwise
 //   "fitness": "mean_speed" | "steady_speed",
 //   "genes": [{"name": "youngs_modulus_gpa", "min": 0, "max": 5, "mutation_variance": 0.1}, ...],
 //   "fixed_area_cm2": 20,                    // with a length_cm gene: height = area / length
@@ -25,12 +34,13 @@
 #include <string>
 #include <vector>
 
+#include "evolve/objectives.h"
 #include "optim/optimizer.h"
 #include "sim/fin_design.h"
 
 namespace finforge {
 
-enum class AlgorithmKind { kHillClimber, kGenetic };
+enum class AlgorithmKind { kHillClimber, kGenetic, kCmaes, kNsga2 };
 enum class FitnessKind { kMeanSpeed, kSteadySpeed };
 
 // A gene, in the units its name carries (GPa for youngs_modulus_gpa, cm for length_cm, ...). The gene
@@ -51,8 +61,10 @@ struct PrintableChoice {
   std::string code;
   double modulus_pa = 0.0;  // the database's nominal (log-midpoint) modulus
   double density_kg_m3 = 0.0;
-  double poisson_ratio = 0.0;  // 0: not in the database
-  double loss_factor = 0.0;    // 0: not in the database (the design's damping time holds)
+  double poisson_ratio = 0.0;   // 0: not in the database
+  double loss_factor = 0.0;     // 0: not in the database (the design's damping time holds)
+  double modulus_min_pa = 0.0;  // the database's range, for the worst-case speed
+  double modulus_max_pa = 0.0;
 };
 
 struct ExperimentDef {
@@ -61,13 +73,21 @@ struct ExperimentDef {
   int runs = 1;            // independent replicates, >= 1
   std::uint64_t seed = 1;  // the experiment's seed; each run's seed derives from it
   int evaluations = 100;   // hill climber
-  int population = 125;    // genetic
+  int population = 125;    // genetic, cmaes (lambda), nsga2
   int generations = 100;
   int tournament_size = 3;
   double elite_fraction = 0.1;
   double crossover_rate = 0.0;
   double mutation_rate = 1.0;
   BoundsRule bounds_rule = BoundsRule::kReflect;
+  double initial_step = 0.3;  // cmaes
+  int restarts = 0;
+  double tolerance_x = 1e-11;
+  double tolerance_fitness = 1e-12;
+  double crossover_eta = 20.0;  // nsga2
+  double mutation_eta = 20.0;
+  std::vector<ObjectiveKind> objectives;      // nsga2: two or more
+  std::vector<double> hypervolume_reference;  // nsga2, per objective in its units; empty: the default
   FitnessKind fitness = FitnessKind::kMeanSpeed;
   std::vector<GeneDef> genes;
   double fixed_area_m2 = 0.0;  // > 0: height follows length
@@ -86,6 +106,7 @@ void validate(const ExperimentDef& experiment);
 FinDesign apply_genes(const ExperimentDef& experiment, const Genes& genes);
 
 // Fitness = the chosen speed in cm/s; an invalid design or a diverged run is an invalid evaluation.
+// NSGA-II experiments: the objectives too, each maximised (minimised ones negated), fitness the first.
 class FinProblem : public Problem {
  public:
   explicit FinProblem(ExperimentDef experiment) : experiment_(std::move(experiment)) {}
@@ -100,7 +121,11 @@ class FinProblem : public Problem {
 // The algorithm object for run `run` of the experiment, seeded from the experiment seed.
 std::unique_ptr<Algorithm> make_algorithm(const ExperimentDef& experiment, int run);
 
-// Evaluations a whole experiment performs (elites are carried, not re-evaluated).
+// The objectives of one valid evaluation in their own units (undoing the optimiser's signs).
+std::vector<double> objectives_in_units(const ExperimentDef& experiment, const Evaluation& evaluation);
+
+// Evaluations a whole experiment performs (elites are carried, not re-evaluated; CMA-ES: without
+// restarts, which double the population, and without an early finish).
 long planned_evaluations(const ExperimentDef& experiment);
 
 }  // namespace finforge

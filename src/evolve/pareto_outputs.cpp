@@ -1,0 +1,232 @@
+#include "evolve/pareto_outputs.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+
+#include "core/json_reader.h"
+#include "core/svg_plot.h"
+#include "optim/nsga2.h"
+#include "optim/pareto.h"
+
+namespace finforge {
+namespace {
+
+namespace fs = std::filesystem;
+
+void append(const fs::path& path, const std::string& text) {
+  std::ofstream out(path, std::ios::app | std::ios::binary);
+  out << text;
+  out.flush();
+  if (!out) throw std::runtime_error(path.string() + ": write failed");
+}
+
+std::uintmax_t size_of(const fs::path& path) {
+  std::error_code ec;
+  const auto size = fs::file_size(path, ec);
+  return ec ? 0 : size;
+}
+
+std::string objective_columns(const ExperimentDef& e) {
+  std::string out;
+  for (const auto kind : e.objectives) out += "," + objective_info(kind).column;
+  return out;
+}
+
+// Each member's legend entry: its material, or one of five equal modulus bands over the front.
+std::vector<std::string> colour_keys(const ExperimentDef& e, const std::vector<Individual>& members) {
+  std::vector<std::string> keys;
+  std::vector<double> moduli;
+  for (const auto& m : members) {
+    const FinDesign d = apply_genes(e, m.genes);
+    keys.push_back(d.fin.material_code);
+    moduli.push_back(d.fin.youngs_modulus_pa / 1e9);
+  }
+  if (moduli.empty() || !keys.front().empty()) return keys;
+  const auto [lo, hi] = std::minmax_element(moduli.begin(), moduli.end());
+  const double width = (*hi - *lo) / 5.0;
+  for (std::size_t i = 0; i < moduli.size(); ++i) {
+    const int band = width > 0 ? std::min(4, static_cast<int>((moduli[i] - *lo) / width)) : 0;
+    std::ostringstream s;
+    s << std::setprecision(3) << "E " << *lo + band * width << "-" << *lo + (band + 1) * width << " GPa";
+    keys[i] = s.str();
+  }
+  return keys;
+}
+
+}  // namespace
+
+double front_hypervolume(const Population& population, const std::vector<double>& reference) {
+  std::vector<ObjectiveVector> points;
+  for (const auto& m : first_front(population)) points.push_back(m.evaluation.objectives);
+  return hypervolume(points, reference);
+}
+
+ParetoLog::ParetoLog(const ExperimentDef& e, const fs::path& dir)
+    : e_(e), fronts_path_(dir / "fronts.csv"), hypervolume_path_(dir / "hypervolume.csv"), dir_(dir) {}
+
+void ParetoLog::start() {
+  std::string header = "generation,run,member";
+  for (const auto& g : e_.genes) header += "," + g.name;
+  write_file_atomically(fronts_path_.string(), header + objective_columns(e_) + "\n");
+  write_file_atomically(hypervolume_path_.string(), "generation,run,hypervolume,archive_hypervolume\n");
+}
+
+void ParetoLog::resume(const nlohmann::json& cp) {
+  const nlohmann::json& p = cp.at("pareto");
+  for (const auto& [path, key] :
+       {std::pair{fronts_path_, "fronts_bytes"}, {hypervolume_path_, "hypervolume_bytes"}}) {
+    const auto bytes = p.at(key).get<std::uintmax_t>();
+    if (size_of(path) < bytes)
+      throw InputError(path.string() +
+                       ": shorter than its checkpoint says (the folder is corrupt: start again in a "
+                       "new one)");
+    fs::resize_file(path, bytes);
+  }
+  reference_ = p.at("reference").get<std::vector<double>>();
+  archive_.clear();
+  for (const auto& run : p.at("archive")) {
+    archive_.emplace_back();
+    for (const auto& m : run)
+      archive_.back().push_back(
+          {m.at("genes").get<Genes>(),
+           {m.at("objectives").at(0).get<double>(), true, m.at("objectives").get<std::vector<double>>()}});
+  }
+}
+
+void ParetoLog::add_evaluated(int run, const std::vector<Individual>& evaluated) {
+  if (archive_.size() <= static_cast<std::size_t>(run)) archive_.resize(run + 1);
+  std::vector<Individual> candidates = archive_[run];
+  for (const auto& m : evaluated)
+    if (m.evaluation.valid) candidates.push_back(m);
+  archive_[run] = first_front(Population{candidates, 0, {}});
+}
+
+nlohmann::json ParetoLog::checkpoint() const {
+  nlohmann::json archive = nlohmann::json::array();
+  for (const auto& run : archive_) {
+    archive.push_back(nlohmann::json::array());
+    for (const auto& m : run)
+      archive.back().push_back({{"genes", m.genes}, {"objectives", m.evaluation.objectives}});
+  }
+  return {{"fronts_bytes", size_of(fronts_path_)},
+          {"hypervolume_bytes", size_of(hypervolume_path_)},
+          {"reference", reference_},
+          {"archive", archive}};
+}
+
+std::vector<double> ParetoLog::reference_in_units() const {
+  std::vector<double> out;
+  for (std::size_t i = 0; i < reference_.size(); ++i)
+    out.push_back(objective_info(e_.objectives[i]).maximise ? reference_[i] : -reference_[i]);
+  return out;
+}
+
+void ParetoLog::after_generation(int generation, const std::vector<LockstepRun>& runs) {
+  if (reference_.empty()) {
+    // Given values first; a speed defaults to 0 cm/s, anything else to generation 0's worst value.
+    for (std::size_t k = 0; k < e_.objectives.size(); ++k) {
+      const ObjectiveInfo& info = objective_info(e_.objectives[k]);
+      const double given = k < e_.hypervolume_reference.size() ? e_.hypervolume_reference[k] : std::nan("");
+      double worst = info.maximise ? 0.0 : std::numeric_limits<double>::infinity();
+      if (!info.maximise)
+        for (const auto& run : runs)
+          for (const auto& m : run.population.members)
+            if (m.evaluation.valid) worst = std::min(worst, m.evaluation.objectives[k]);
+      reference_.push_back(!std::isnan(given) ? (info.maximise ? given : -given)
+                                              : (std::isinf(worst) ? 0.0 : worst));
+    }
+  }
+  std::ostringstream fronts, volumes;
+  fronts << std::setprecision(17);
+  volumes << std::setprecision(17);
+  for (std::size_t r = 0; r < runs.size(); ++r) {
+    const std::vector<Individual> front = first_front(runs[r].population);
+    for (std::size_t i = 0; i < front.size(); ++i) {
+      fronts << generation << ',' << r << ',' << i;
+      for (const double g : front[i].genes) fronts << ',' << g;
+      for (const double v : objectives_in_units(e_, front[i].evaluation)) fronts << ',' << v;
+      fronts << '\n';
+    }
+    volumes << generation << ',' << r << ',' << front_hypervolume(runs[r].population, reference_) << ','
+            << front_hypervolume(Population{r < archive_.size() ? archive_[r] : front, 0, {}}, reference_)
+            << '\n';
+  }
+  append(fronts_path_, fronts.str());
+  append(hypervolume_path_, volumes.str());
+}
+
+void ParetoLog::finish(const std::vector<LockstepRun>& runs, nlohmann::json& results) const {
+  // The front over all runs: every run's first front, merged and sorted again.
+  std::vector<Individual> candidates;
+  for (const auto& run : runs)
+    for (auto& m : first_front(run.population)) candidates.push_back(std::move(m));
+  const std::vector<Individual> merged = first_front(Population{candidates, 0, {}});
+  nlohmann::json front = nlohmann::json::array();
+  for (const auto& m : merged) {
+    nlohmann::json objectives = nlohmann::json::object();
+    const std::vector<double> values = objectives_in_units(e_, m.evaluation);
+    for (std::size_t k = 0; k < values.size(); ++k)
+      objectives[objective_info(e_.objectives[k]).column] = values[k];
+    const FinDesign d = apply_genes(e_, m.genes);
+    nlohmann::json entry = {{"genes", nlohmann::json::object()},
+                            {"objectives", objectives},
+                            {"fin_stiffness_n_m", fin_stiffness(d.fin)}};
+    for (std::size_t g = 0; g < e_.genes.size(); ++g) entry["genes"][e_.genes[g].name] = m.genes[g];
+    if (!d.fin.material_code.empty()) entry["material"] = d.fin.material_code;
+    front.push_back(entry);
+  }
+  nlohmann::json reference = nlohmann::json::object();
+  const std::vector<double> ref_units = reference_in_units();
+  for (std::size_t k = 0; k < ref_units.size(); ++k)
+    reference[objective_info(e_.objectives[k]).column] = ref_units[k];
+  results["front"] = front;
+  results["hypervolume_reference"] = reference;
+  results["hypervolume"] = hypervolume(
+      [&] {
+        std::vector<ObjectiveVector> points;
+        for (const auto& m : merged) points.push_back(m.evaluation.objectives);
+        return points;
+      }(),
+      reference_);
+  write_file_atomically((dir_ / "front.json").string(),
+                        nlohmann::json{{"reference", reference}, {"front", front}}.dump(2) + "\n");
+
+  // The figure: objective 0 up, objective 1 across, one colour per material (or modulus band).
+  static const std::vector<std::string> palette = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd",
+                                                   "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"};
+  std::vector<PlotSeries> series;
+  const std::vector<std::string> keys = colour_keys(e_, merged);
+  for (std::size_t i = 0; i < merged.size(); ++i) {
+    const Individual& m = merged[i];
+    const std::string& key = keys[i];
+    auto it = std::find_if(series.begin(), series.end(), [&](const auto& s) { return s.label == key; });
+    if (it == series.end()) {
+      series.push_back({key, {}, {}, {}, palette[series.size() % palette.size()], false, 3.0, 0.9});
+      it = series.end() - 1;
+    }
+    const std::vector<double> values = objectives_in_units(e_, m.evaluation);
+    it->x.push_back(values[1]);
+    it->y.push_back(values[0]);
+  }
+  if (series.size() > 10) {  // too many keys for a legend: one series, unlabelled
+    PlotSeries all{"front", {}, {}, {}, palette[0], false, 3.0, 0.9};
+    for (const auto& s : series) {
+      all.x.insert(all.x.end(), s.x.begin(), s.x.end());
+      all.y.insert(all.y.end(), s.y.begin(), s.y.end());
+    }
+    series = {all};
+  }
+  PlotSpec spec;
+  spec.title = "Pareto front (" + std::to_string(merged.size()) + " designs over " +
+               std::to_string(runs.size()) +
+               " runs; colour: " + (e_.printable ? "material" : "modulus, GPa") + ")";
+  spec.x_label = objective_info(e_.objectives[1]).column;
+  spec.y_label = objective_info(e_.objectives[0]).column;
+  spec.series = series;
+  write_file_atomically((dir_ / "front.svg").string(), render_svg(spec));
+}
+
+}  // namespace finforge

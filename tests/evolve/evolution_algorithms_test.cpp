@@ -1,0 +1,197 @@
+// CMA-ES and NSGA-II through the evolution runner: the same bytes for any thread count and across a
+// checkpoint/resume, the fronts and hypervolumes they write, and the experiment keys they take.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <sstream>
+
+#include "core/error.h"
+#include "core/json_reader.h"
+#include "evolve/evolution_runner.h"
+#include "support/test_files.h"
+
+namespace finforge {
+namespace {
+
+using testing_support::read_text;
+using testing_support::scratch_dir;
+
+ExperimentDef base(AlgorithmKind algorithm) {
+  ExperimentDef e;
+  e.algorithm = algorithm;
+  e.runs = 2;
+  e.seed = 4;
+  e.genes = {{"youngs_modulus_gpa", 0.0, 5.0, 0.1}, {"length_cm", 4.0, 14.0, 0.5}};
+  e.fixed_area_m2 = 20e-4;
+  e.design.fin.thickness_m = 0.0003;
+  e.design.simulation.duration_s = 3.0;
+  return e;
+}
+
+ExperimentDef small_cmaes() {
+  ExperimentDef e = base(AlgorithmKind::kCmaes);
+  e.population = 6;
+  e.generations = 8;
+  return e;
+}
+
+// A tolerance the first generation already meets: a restart after generation 0 and after 1, then an
+// early finish, all inside a few generations.
+ExperimentDef restarting_cmaes() {
+  ExperimentDef e = small_cmaes();
+  e.restarts = 2;
+  e.tolerance_x = 0.9;
+  return e;
+}
+
+ExperimentDef small_nsga2() {
+  ExperimentDef e = base(AlgorithmKind::kNsga2);
+  e.population = 8;
+  e.generations = 4;
+  e.crossover_rate = 0.9;
+  e.mutation_rate = 0.5;
+  e.objectives = {ObjectiveKind::kMeanSpeed, ObjectiveKind::kMeanServoPower};
+  return e;
+}
+
+EvolutionOptions options(const std::filesystem::path& dir, int threads) {
+  EvolutionOptions o;
+  o.out_dir = dir.string();
+  o.threads = threads;
+  return o;
+}
+
+std::string outputs(const std::filesystem::path& dir, bool pareto) {
+  std::string all =
+      read_text(dir / "history.csv") + read_text(dir / "results.json") + read_text(dir / "best_design.json");
+  if (pareto)
+    all += read_text(dir / "fronts.csv") + read_text(dir / "hypervolume.csv") + read_text(dir / "front.json");
+  return all;
+}
+
+void expect_identical_for_threads_and_resume(const ExperimentDef& e, const std::string& name, bool pareto) {
+  const auto one = scratch_dir(name + "_t1"), three = scratch_dir(name + "_t3"),
+             cut = scratch_dir(name + "_cut");
+  run_evolution(e, options(one, 1));
+  run_evolution(e, options(three, 3));
+  EXPECT_EQ(outputs(one, pareto), outputs(three, pareto));
+  for (const int stop_at : {0, 3}) {
+    std::filesystem::remove_all(cut);
+    EvolutionOptions first = options(cut, 2);
+    first.stop_after = [stop_at](int gen) { return gen == stop_at; };
+    EXPECT_FALSE(run_evolution(e, first).completed);
+    EvolutionOptions again = options(cut, 1);
+    again.resume = true;
+    EXPECT_TRUE(run_evolution(e, again).completed);
+    EXPECT_EQ(outputs(one, pareto), outputs(cut, pareto)) << "stopped after generation " << stop_at;
+  }
+}
+
+TEST(CmaesEvolution, IdenticalForOneAndThreeThreadsAndAcrossAResume) {
+  expect_identical_for_threads_and_resume(small_cmaes(), "cmaes", false);
+  expect_identical_for_threads_and_resume(restarting_cmaes(), "cmaes_restart", false);
+}
+
+TEST(CmaesEvolution, ReportsTheStrategyAndRestartsWithTwiceThePopulation) {
+  const auto dir = scratch_dir("cmaes_results");
+  const EvolutionResult r = run_evolution(restarting_cmaes(), options(dir, 2));
+  EXPECT_EQ(r.evaluations, 2 * (6 + 12 + 24));  // then finished early
+  const nlohmann::json results = read_json_file((dir / "results.json").string());
+  const nlohmann::json& cmaes = results.at("runs")[0].at("cmaes");
+  EXPECT_EQ(cmaes.at("restarts"), 2);
+  EXPECT_EQ(cmaes.at("population"), 24);
+  EXPECT_EQ(cmaes.at("finished_early"), true);
+  EXPECT_EQ(cmaes.at("last_stop"), "tolerance_x");
+  EXPECT_EQ(results.at("experiment").at("algorithm"), "cmaes");
+}
+
+TEST(Nsga2Evolution, IdenticalForOneAndThreeThreadsAndAcrossAResume) {
+  expect_identical_for_threads_and_resume(small_nsga2(), "nsga2", true);
+}
+
+TEST(Nsga2Evolution, WritesFrontsAndAnArchiveHypervolumeThatNeverFalls) {
+  const auto dir = scratch_dir("nsga2_outputs");
+  run_evolution(small_nsga2(), options(dir, 2));
+  const std::string history = read_text(dir / "history.csv");
+  EXPECT_EQ(
+      history.substr(0, history.find('\n')),
+      "run,generation,individual,youngs_modulus_gpa,length_cm,mean_speed_cm_s,mean_servo_power_w,valid");
+  std::istringstream hv(read_text(dir / "hypervolume.csv"));
+  std::string line;
+  std::getline(hv, line);
+  EXPECT_EQ(line, "generation,run,hypervolume,archive_hypervolume");
+  double last[2] = {0, 0};
+  int rows = 0;
+  while (std::getline(hv, line)) {
+    int gen = 0, run = 0;
+    double population = 0, archive = 0;
+    ASSERT_EQ(std::sscanf(line.c_str(), "%d,%d,%lf,%lf", &gen, &run, &population, &archive), 4);
+    EXPECT_GE(archive, last[run]);
+    EXPECT_GE(archive, population);
+    last[run] = archive;
+    ++rows;
+  }
+  EXPECT_EQ(rows, 2 * 5);
+  EXPECT_GT(last[0], 0.0);
+  const nlohmann::json results = read_json_file((dir / "results.json").string());
+  ASSERT_FALSE(results.at("front").empty());
+  for (const auto& member : results.at("front")) {
+    EXPECT_TRUE(member.at("objectives").contains("mean_speed_cm_s"));
+    EXPECT_TRUE(member.at("objectives").contains("mean_servo_power_w"));
+  }
+  EXPECT_EQ(results.at("hypervolume_reference").at("mean_speed_cm_s"), 0.0);
+  EXPECT_NE(read_text(dir / "front.svg").find("<svg"), std::string::npos);
+}
+
+ExperimentDef parse(const std::string& text) {
+  return experiment_from_json(nlohmann::json::parse(text), "exp.json", FINFORGE_SOURCE_DIR "/examples");
+}
+
+std::string error_of(const std::string& text) {
+  try {
+    parse(text);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Experiment, ResolvesTheDefaultsOfCmaesAndNsga2) {
+  const std::string genes =
+      R"("genes": [{"name": "youngs_modulus_gpa", "min": 0, "max": 5}], "design_file": "paper_fin.json")";
+  const ExperimentDef c = parse(R"({"algorithm": "cmaes", )" + genes + "}");
+  EXPECT_EQ(c.population, 4);  // 4 + floor(3 ln 1)
+  EXPECT_DOUBLE_EQ(c.initial_step, 0.3);
+  const ExperimentDef n =
+      parse(R"({"algorithm": "nsga2", "objectives": ["mean_speed", "peak_servo_torque"], )" + genes + "}");
+  EXPECT_EQ(n.population, 40);
+  EXPECT_DOUBLE_EQ(n.crossover_rate, 0.9);
+  EXPECT_DOUBLE_EQ(n.mutation_rate, 1.0);
+  EXPECT_EQ(experiment_from_json(experiment_to_json(n), "again").objectives, n.objectives);
+}
+
+TEST(Experiment, RejectsBadCmaesAndNsga2KeysNamingTheField) {
+  const std::string genes = R"("genes": [{"name": "youngs_modulus_gpa", "min": 0, "max": 5}])";
+  EXPECT_NE(error_of(R"({"algorithm": "cmaes", "initial_step_fraction": 1.5, )" + genes + "}")
+                .find("initial_step_fraction: 1.5 is out of range"),
+            std::string::npos);
+  EXPECT_NE(error_of(R"({"algorithm": "genetic", "restarts": 2, )" + genes + "}")
+                .find("restarts: given for algorithm 'genetic' (expected only with cmaes)"),
+            std::string::npos);
+  EXPECT_NE(error_of(R"({"algorithm": "nsga2", "objectives": ["mean_speed"], )" + genes + "}")
+                .find("objectives: 1 objectives is out of range"),
+            std::string::npos);
+  EXPECT_NE(error_of(R"({"algorithm": "nsga2", "objectives": ["mean_speed", "joy"], )" + genes + "}")
+                .find("objectives[1]: 'joy' is not an objective"),
+            std::string::npos);
+  EXPECT_NE(
+      error_of(R"({"algorithm": "nsga2", "objectives": ["mean_speed", "worst_case_speed"], )" + genes + "}")
+          .find("'worst_case_speed' needs \"printable\": true"),
+      std::string::npos);
+  EXPECT_NE(error_of(R"({"algorithm": "cmaes", "bounds_rule": "clamp", )" + genes + "}")
+                .find("bounds_rule: given for algorithm 'cmaes'"),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace finforge
