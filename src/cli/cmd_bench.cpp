@@ -4,6 +4,8 @@
 
 #include "cli/cli_common.h"
 #include "cli/commands.h"
+#include "core/error.h"
+#include "evolve/optimizer_benchmark.h"
 #include "sim/simulation.h"
 
 namespace finforge::cli {
@@ -11,6 +13,10 @@ namespace {
 
 struct BenchArgs {
   double seconds = 3.0;
+  bool optimizers = false;
+  int seeds = 10;
+  int threads = 0;
+  std::string examples = "examples";
 };
 
 // Evaluations per second of the paper fin (10 simulated seconds at the default step) on this thread.
@@ -30,7 +36,20 @@ double evaluations_per_second(int segments, double min_seconds) {
   return evaluations / elapsed;
 }
 
+int run_optimizer_bench(const BenchArgs& args) {
+  if (args.seeds < 1 || args.seeds > 1000)
+    throw InputError("--seeds: " + std::to_string(args.seeds) + " is out of range (expected 1 .. 1000)");
+  BenchmarkOptions options;
+  options.seeds = args.seeds;
+  options.threads = args.threads;
+  options.on_progress = [](const std::string& line) { std::cerr << line << "\n"; };
+  const auto rows = run_optimizer_benchmark(standard_benchmark_problems(args.examples), options);
+  std::cout << benchmark_table(rows, options.tolerance);
+  return 0;
+}
+
 int run_bench(const BenchArgs& args) {
+  if (args.optimizers) return run_optimizer_bench(args);
   const FinDesign defaults;
   std::cout << "paper fin, " << defaults.simulation.duration_s
             << " s simulated at dt = " << defaults.simulation.time_step_s * 1000 << " ms, one thread\n";
@@ -46,8 +65,16 @@ int run_bench(const BenchArgs& args) {
 
 void register_bench(CLI::App& app, int& status) {
   auto args = std::make_shared<BenchArgs>();
-  CLI::App* c = app.add_subcommand("bench", "Measure simulator throughput (evaluations per second).");
+  CLI::App* c = app.add_subcommand(
+      "bench",
+      "Measure simulator throughput (evaluations per second), or with --optimizers the optimisers' cost.");
   c->add_option("--seconds", args->seconds, "minimum measuring time per case, s [default 3]");
+  c->add_flag("--optimizers", args->optimizers,
+              "instead: simulations each optimiser needs to reach the best known fitness (README table)");
+  c->add_option("--seeds", args->seeds, "--optimizers: runs per algorithm and problem [default 10]");
+  c->add_option("--threads", args->threads, "--optimizers: runs in parallel [default 0: all cores]");
+  c->add_option("--examples", args->examples,
+                "--optimizers: the folder of the example experiments [default examples]");
   c->callback([args, &status] { status = guarded([&] { return run_bench(*args); }); });
 }
 
