@@ -195,3 +195,22 @@ TEST(Experiment, RejectsBadCmaesAndNsga2KeysNamingTheField) {
 
 }  // namespace
 }  // namespace finforge
+
+namespace finforge {
+namespace {
+
+TEST(Experiment, CmaesAndNsga2ExamplesParse) {
+  for (const char* name : {"cmaes_paper", "cmaes_morphology", "cmaes_printable"})
+    EXPECT_EQ(read_experiment_file(FINFORGE_SOURCE_DIR "/examples/" + std::string(name) + ".json").algorithm,
+              AlgorithmKind::kCmaes)
+        << name;
+  for (const char* name : {"nsga2_paper", "nsga2_morphology", "nsga2_printable"}) {
+    const ExperimentDef e =
+        read_experiment_file(FINFORGE_SOURCE_DIR "/examples/" + std::string(name) + ".json");
+    EXPECT_EQ(e.algorithm, AlgorithmKind::kNsga2) << name;
+    EXPECT_GE(e.objectives.size(), 2u) << name;
+  }
+}
+
+}  // namespace
+}  // namespace finforge
