@@ -1,5 +1,6 @@
 #include "pipeline/pipeline_report.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -176,10 +177,21 @@ void write_head_and_evolution(std::ostream& o, const PipelineDef& p, const Stage
     << num(s.results["best"]["fitness_cm_s"].get<double>()) << " cm/s</b> with genes "
     << xml_escape(s.results["best"]["genes"].dump()) << " (run " << s.results["best"]["run"] << " of "
     << s.results["runs"].size() << ").</p>\n";
+  // Each replicate's best, so a reader sees whether the runs agree.
+  o << "<table><tr><th>run</th><th>best, cm/s</th><th>genes</th></tr>";
+  for (const auto& run : s.results["runs"])
+    o << "<tr><td>" << run["run"] << "</td><td>" << num(run["best_fitness_cm_s"].get<double>()) << "</td><td>"
+      << xml_escape(run["best_genes"].dump()) << "</td></tr>";
+  o << "</table>\n";
   o << svg_image(read_file(dir / "evolve" / "convergence.svg"), "convergence") << '\n';
+  if (fs::exists(dir / "evolve" / "front.svg"))
+    o << svg_image(read_file(dir / "evolve" / "front.svg"), "Pareto front") << '\n';
+  std::vector<fs::path> landscapes;  // sorted: directory order differs between file systems
   for (const auto& e : fs::directory_iterator(dir / "evolve"))
-    if (e.path().filename().string().rfind("landscape_", 0) == 0)
-      o << svg_image(read_file(e.path()), "landscape " + e.path().stem().string()) << '\n';
+    if (e.path().filename().string().rfind("landscape_", 0) == 0) landscapes.push_back(e.path());
+  std::sort(landscapes.begin(), landscapes.end());
+  for (const auto& path : landscapes)
+    o << svg_image(read_file(path), "landscape " + path.stem().string()) << '\n';
   o << "<details><summary>the experiment as run</summary><pre>"
     << xml_escape(experiment_to_json(p.experiment).dump(2)) << "</pre></details>\n";
 }
