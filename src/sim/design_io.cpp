@@ -10,6 +10,40 @@ namespace {
 
 constexpr double kDegToRad = std::numbers::pi / 180.0;
 
+// An array of objects under `key`, each read by `read`.
+template <typename ReadFn>
+void read_object_list(JsonObjectReader& r, const std::string& key, ReadFn read) {
+  const nlohmann::json* list = r.child(key);
+  if (list == nullptr) return;
+  if (!list->is_array()) throw InputError(r.field(key) + ": is not an array (expected [ {...}, ... ])");
+  for (std::size_t i = 0; i < list->size(); ++i) {
+    JsonObjectReader item((*list)[i], r.field(key + "[" + std::to_string(i) + "]"));
+    read(item);
+    item.reject_unknown_keys();
+  }
+}
+
+// The planform's control points and the material bands; a band's unset properties are the fin's.
+void read_shape_lists(JsonObjectReader& r, FinDef& fin) {
+  read_object_list(r, "span_profile", [&](JsonObjectReader& p) {
+    SpanPoint point{0.0, fin.height_m};
+    p.number("chord_fraction", point.chord_fraction);
+    p.number("span_cm", point.span_m, 1e-2);
+    fin.span_profile.push_back(point);
+  });
+  read_object_list(r, "bands", [&](JsonObjectReader& b) {
+    FinBand band{
+        1.0, fin.youngs_modulus_pa, fin.density_kg_m3, fin.poisson_ratio, fin.loss_factor, fin.material_code};
+    b.number("end_fraction", band.end_fraction);
+    b.number("youngs_modulus_gpa", band.youngs_modulus_pa, 1e9);
+    b.number("density_kg_m3", band.density_kg_m3);
+    b.number("poisson_ratio", band.poisson_ratio);
+    b.number("loss_factor", band.loss_factor);
+    b.string("material", band.material_code);
+    fin.bands.push_back(band);
+  });
+}
+
 void read_fin(JsonObjectReader& r, FinDef& fin) {
   r.number("length_cm", fin.length_m, 1e-2);
   r.number("height_cm", fin.height_m, 1e-2);
@@ -21,6 +55,11 @@ void read_fin(JsonObjectReader& r, FinDef& fin) {
   r.string("material", fin.material_code);
   r.number("poisson_ratio", fin.poisson_ratio);
   r.number("loss_factor", fin.loss_factor);
+  // Given, a tip thickness must be one (0 would be a knife edge); absent, the fin is not tapered.
+  if (r.number("tip_thickness_mm", fin.tip_thickness_m, 1e-3) && !(fin.tip_thickness_m > 0.0))
+    throw InputError(r.field("tip_thickness_mm") + ": " + std::to_string(fin.tip_thickness_m * 1e3) +
+                     " is out of range (expected 0.001 .. 50 mm: a tip the printer can make)");
+  read_shape_lists(r, fin);
   r.reject_unknown_keys();
 }
 
@@ -74,6 +113,28 @@ void read_section(JsonObjectReader& top, const std::string& key, const std::stri
   }
 }
 
+// Only what a shaped or graded fin has, so the paper's rectangle keeps its file.
+void write_shape(const FinDef& fin, nlohmann::json& j) {
+  if (fin.tip_thickness_m > 0) j["tip_thickness_mm"] = in_file_units(fin.tip_thickness_m, 1000.0, 1e-3);
+  if (!fin.span_profile.empty()) {
+    j["span_profile"] = nlohmann::json::array();
+    for (const auto& p : fin.span_profile)
+      j["span_profile"].push_back(
+          {{"chord_fraction", p.chord_fraction}, {"span_cm", in_file_units(p.span_m, 100.0, 1e-2)}});
+  }
+  if (fin.bands.empty()) return;
+  j["bands"] = nlohmann::json::array();
+  for (const auto& b : fin.bands) {
+    nlohmann::json band = {{"end_fraction", b.end_fraction},
+                           {"youngs_modulus_gpa", in_file_units(b.youngs_modulus_pa, 1e-9, 1e9)},
+                           {"density_kg_m3", b.density_kg_m3}};
+    if (b.poisson_ratio > 0) band["poisson_ratio"] = b.poisson_ratio;
+    if (b.loss_factor > 0) band["loss_factor"] = b.loss_factor;
+    if (!b.material_code.empty()) band["material"] = b.material_code;
+    j["bands"].push_back(band);
+  }
+}
+
 }  // namespace
 
 HydroDistribution parse_hydro_distribution(const std::string& text, const std::string& field) {
@@ -113,6 +174,7 @@ nlohmann::json design_to_json(const FinDesign& d) {
   if (!d.fin.material_code.empty()) j["fin"]["material"] = d.fin.material_code;
   if (d.fin.poisson_ratio > 0) j["fin"]["poisson_ratio"] = d.fin.poisson_ratio;
   if (d.fin.loss_factor > 0) j["fin"]["loss_factor"] = d.fin.loss_factor;
+  write_shape(d.fin, j["fin"]);
   j["gait"] = {{"frequency_hz", d.gait.frequency_hz},
                {"amplitude_deg", in_file_units(d.gait.amplitude_rad, 1.0 / kDegToRad, kDegToRad)},
                {"bias_deg", in_file_units(d.gait.bias_rad, 1.0 / kDegToRad, kDegToRad)},

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "sim/fin_shape.h"
 
 namespace finforge {
 namespace {
@@ -48,6 +49,7 @@ void validate_fin_and_gait(const FinDesign& d) {
     reject("fin.poisson_ratio", d.fin.poisson_ratio, "0 .. 0.49");
   if (!(d.fin.loss_factor >= 0.0) || d.fin.loss_factor > 2.0)
     reject("fin.loss_factor", d.fin.loss_factor, "0 .. 2");
+  validate_fin_shape(d.fin);
 
   require_range("gait.frequency_hz", d.gait.frequency_hz, 1.0, 0.01, 20.0, "Hz");
   if (!(d.gait.amplitude_rad >= 0.0) || d.gait.amplitude_rad * kDeg > 80.0)
@@ -108,6 +110,8 @@ double plate_modulus(const FinDef& fin) {
 }
 
 double fin_stiffness(const FinDef& fin) {
+  if (is_shaped(fin))
+    return is_uniform(fin) ? fin_stiffness(uniform_equivalent(fin)) : shaped_fin_stiffness(fin);
   const double h = fin.thickness_m;
   return plate_modulus(fin) * fin.height_m * h * h * h / (12.0 * fin.length_m);
 }
@@ -127,6 +131,7 @@ double added_mass_per_length(const FinDef& fin, const WaterDef& water) {
 }
 
 double fin_mass(const FinDef& fin) {
+  if (is_shaped(fin)) return is_uniform(fin) ? fin_mass(uniform_equivalent(fin)) : shaped_fin_mass(fin);
   return fin.density_kg_m3 * fin.length_m * fin.height_m * fin.thickness_m;
 }
 

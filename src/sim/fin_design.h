@@ -3,6 +3,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 namespace finforge {
 
@@ -12,7 +13,24 @@ enum class HydroDistribution {
   kDistributed,  // integrated along the segment: adds the plate's rotational added inertia m l^3 / 12
 };
 
-// The caudal fin: a rectangular plate split into equal rigid segments joined by passive springs.
+// A control point of the planform: the span at a fraction of the chord (docs/shaped-fins.md).
+struct SpanPoint {
+  double chord_fraction = 0.0;  // 0 (root) .. 1 (trailing edge); strictly increasing along a profile
+  double span_m = 0.025;        // d, m; 0.2 .. 50 cm
+};
+
+// A band of the chord made of one material: from the previous band's end (0 for the first) to its own.
+struct FinBand {
+  double end_fraction = 1.0;         // (previous end, 1]; the last band ends at 1
+  double youngs_modulus_pa = 1.9e9;  // E, Pa; as FinDef
+  double density_kg_m3 = 1170.0;     // kg/m^3; as FinDef
+  double poisson_ratio = 0.0;        // 0: not known
+  double loss_factor = 0.0;          // 0: the fin's damping time holds
+  std::string material_code;         // "" = none
+};
+
+// The caudal fin: a plate split into equal rigid segments joined by passive springs. A rectangle of one
+// material unless a span profile, a tip thickness or bands say otherwise (a shaped, graded fin).
 struct FinDef {
   double length_m = 0.08;            // chord from the servo to the trailing edge, m; > 0 (paper: 8 cm)
   double height_m = 0.025;           // span d, m; > 0 (paper: 2.5 cm)
@@ -27,6 +45,12 @@ struct FinDef {
   double poisson_ratio = 0.0;  // nu, 0 .. 0.49; > 0: the plate bends with E / (1 - nu^2)
   double loss_factor = 0.0;    // tan delta near the beat frequency, 0 .. 2; > 0: replaces damping_time_s
                                // by tau = loss_factor / (2 pi f) at the gait's frequency f
+  // Shape and grading (each optional):
+  std::vector<SpanPoint> span_profile;  // empty: the span is height_m everywhere; else 2..8 points from
+                                        // chord fraction 0 to 1, piecewise linear between them
+  double tip_thickness_m = 0.0;         // 0: thickness_m everywhere; > 0: linear taper from thickness_m at
+                                        // the root to this at the trailing edge
+  std::vector<FinBand> bands;           // empty: the fin's own material everywhere; else 1..8 bands
 };
 
 // The servo at the body-fin joint, tracking theta(t) = bias + amplitude sin(2 pi f t).
@@ -96,7 +120,7 @@ void validate(const FinDesign& design);
 double plate_modulus(const FinDef& fin);
 
 // K_s = E d h^3 / (12 l), N m: the fin's bending stiffness over its whole length (the paper's Eq. 3), with
-// the plate modulus for E.
+// the plate modulus for E. A shaped or graded fin: 1 / integral of ds / (E I(s)) over the chord.
 double fin_stiffness(const FinDef& fin);
 
 // The Kelvin-Voigt retardation time of the fin's joints, s: from the material's loss factor at the gait's
@@ -111,7 +135,19 @@ double joint_stiffness(const FinDef& fin);
 // m = coefficient (pi/4) rho d^2, kg/m: the added mass per unit length of a flat plate of span d.
 double added_mass_per_length(const FinDef& fin, const WaterDef& water);
 
-// The mass of the fin plate, kg.
+// The mass of the fin plate, kg (integrated over the planform, thickness and bands when shaped).
 double fin_mass(const FinDef& fin);
+
+// True when the span, thickness and material are the same along the whole chord: the fin is the paper's
+// rectangle, simulated with exactly the scalar formulas above (whatever its profile or bands say; see
+// fin_shape.h for the rest).
+bool is_uniform(const FinDef& fin);
+// The span d(s), thickness h(s) and band at a chord fraction s in [0, 1].
+double span_at(const FinDef& fin, double chord_fraction);
+double thickness_at(const FinDef& fin, double chord_fraction);
+// The band under chord fraction s (the fin's own material when it has no bands).
+FinBand band_at(const FinDef& fin, double chord_fraction);
+// The span at the trailing edge, which the tip force uses.
+double trailing_edge_span(const FinDef& fin);
 
 }  // namespace finforge

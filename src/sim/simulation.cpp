@@ -139,8 +139,8 @@ OdeWorld::OdeWorld(const FishModel& model)
   motors.resize(n_seg);
   for (int i = 0; i < n_seg; ++i) {
     segments[i] = dBodyCreate(w);
-    set_planar_mass(segments[i], model.segment_plate_mass_kg + model.segment_added_mass_kg,
-                    model.segment_yaw_inertia_kg_m2);
+    set_planar_mass(segments[i], model.chain.plate_mass_kg[i] + model.chain.added_mass_kg[i],
+                    model.segment_ode_yaw_inertia_kg_m2[i]);
     dBodySetPosition(segments[i], tail_x - (i + 0.5) * ls, 0, 0);
     const dBodyID parent = i == 0 ? body : segments[i - 1];
     const dJointID ball = dJointCreateBall(w, nullptr);
@@ -157,11 +157,12 @@ OdeWorld::OdeWorld(const FishModel& model)
   dJointSetFeedback(motors[0], &servo_feedback);
   // Implicit spring-damper through a zero-width joint stop: ERP = h k / (h k + c), CFM = 1 / (h k + c).
   const double dt = d.simulation.time_step_s;
-  const double hk_plus_c = dt * model.joint_stiffness_n_m + model.joint_damping_n_m_s;
   for (int i = 1; i < n_seg; ++i) {
+    const double k = model.chain.joint_stiffness_n_m[i - 1];
+    const double hk_plus_c = dt * k + model.chain.joint_damping_n_m_s[i - 1];
     dJointSetAMotorParam(motors[i], dParamLoStop, 0.0);
     dJointSetAMotorParam(motors[i], dParamHiStop, 0.0);
-    dJointSetAMotorParam(motors[i], dParamStopERP, dt * model.joint_stiffness_n_m / hk_plus_c);
+    dJointSetAMotorParam(motors[i], dParamStopERP, dt * k / hk_plus_c);
     dJointSetAMotorParam(motors[i], dParamStopCFM, 1.0 / hk_plus_c);
   }
 }
@@ -200,11 +201,11 @@ void apply_fin_forces(OdeWorld& w, RolloutState& s, const FishModel& model, cons
     const Vec2 a_prev = step == 0 ? Vec2::Zero() : Vec2((v - s.previous_velocity[i]) / c.dt);
     s.previous_velocity[i] = v;
     const Vec2 f =
-        hydro::reactive_force_explicit_part(model.segment_added_mass_kg, v, a_prev, tangent, omega);
+        hydro::reactive_force_explicit_part(model.chain.added_mass_kg[i], v, a_prev, tangent, omega);
     dBodyAddForce(seg, f.x(), f.y(), 0);
     if (i == n_seg - 1) {
       const Vec2 tip_v = v + omega * c.tip_offset * hydro::normal_of(tangent);
-      const Vec2 ft = hydro::tip_force(model.added_mass_per_length, tip_v, tangent);
+      const Vec2 ft = hydro::tip_force(model.chain.tip_added_mass_per_length, tip_v, tangent);
       const dReal* p = dBodyGetPosition(seg);
       dBodyAddForceAtPos(seg, ft.x(), ft.y(), 0, p[0] + c.tip_offset * tangent.x(),
                          p[1] + c.tip_offset * tangent.y(), 0);
@@ -362,19 +363,15 @@ FishModel make_model(const FinDesign& design) {
   const FinDef& fin = design.fin;
   const int n = fin.segments;
   m.segment_length_m = fin.length_m / n;
-  m.segment_plate_mass_kg = fin_mass(fin) / n;
-  m.added_mass_per_length = added_mass_per_length(fin, design.water);
-  m.segment_added_mass_kg = m.added_mass_per_length * m.segment_length_m;
-  const double ls = m.segment_length_m;
-  m.segment_yaw_inertia_kg_m2 =
-      m.segment_plate_mass_kg * (ls * ls + fin.thickness_m * fin.thickness_m) / 12.0;
-  if (design.simulation.hydro_distribution == HydroDistribution::kDistributed) {
+  m.chain = fin_chain(design);
+  for (int i = 0; i < n; ++i) {
+    double inertia = m.chain.yaw_inertia_kg_m2[i];
     // integral of m s^2 ds over the segment: the rotational added inertia that lumping leaves out
-    m.segment_yaw_inertia_kg_m2 += m.segment_added_mass_kg * ls * ls / 12.0;
+    if (design.simulation.hydro_distribution == HydroDistribution::kDistributed)
+      inertia += m.chain.added_inertia_kg_m2[i];
+    m.segment_ode_yaw_inertia_kg_m2.push_back(inertia);
   }
   m.fin_stiffness_n_m = fin_stiffness(fin);
-  m.joint_stiffness_n_m = joint_stiffness(fin);
-  m.joint_damping_n_m_s = retardation_time_s(design) * m.joint_stiffness_n_m;
   const BodyDef& body = design.body;
   const double displaced_mass = body.mass_kg;  // neutrally buoyant
   m.body_ode_mass_kg = body.mass_kg + body.surge_added_mass_coefficient * displaced_mass;

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "sim/fin_design.h"
+#include "sim/fin_shape.h"
 
 namespace finforge {
 
@@ -14,13 +15,10 @@ namespace finforge {
 struct FishModel {
   FinDesign design;
   double segment_length_m = 0;
-  double segment_plate_mass_kg = 0;
-  double segment_added_mass_kg = 0;          // m l_s: carried implicitly in the segment's ODE mass
-  double added_mass_per_length = 0;          // m, kg/m
-  double segment_yaw_inertia_kg_m2 = 0;      // plate inertia, plus m l_s^3 / 12 when distributed
+  FinChain chain;  // per segment and joint: masses, inertias, springs (fin_shape.h)
+  std::vector<double>
+      segment_ode_yaw_inertia_kg_m2;         // plate inertia, plus the added inertia when distributed
   double fin_stiffness_n_m = 0;              // K_s
-  double joint_stiffness_n_m = 0;            // per passive joint, (N - 1) K_s
-  double joint_damping_n_m_s = 0;            // per passive joint, tau k
   double body_ode_mass_kg = 0;               // body mass plus surge added mass (isotropic, implicit)
   double body_sway_extra_added_mass_kg = 0;  // (k2 - k1) m_displaced, explicit with a one-step lag
   double body_ode_yaw_inertia_kg_m2 = 0;     // (1 + k') I

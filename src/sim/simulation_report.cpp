@@ -1,7 +1,10 @@
 #include "sim/simulation_report.h"
 
+#include <algorithm>
 #include <numbers>
 #include <sstream>
+
+#include "sim/fin_shape.h"
 
 namespace finforge {
 
@@ -24,9 +27,18 @@ std::string result_summary(const FinDesign& d, const SimulationResult& r) {
   constexpr double kDeg = 180.0 / std::numbers::pi;
   std::ostringstream s;
   s.precision(4);
-  s << "fin " << d.fin.length_m * 100 << " x " << d.fin.height_m * 100 << " cm, " << d.fin.thickness_m * 1000
-    << " mm, E = " << d.fin.youngs_modulus_pa * 1e-9 << " GPa, " << d.fin.segments << " segments; "
-    << d.gait.frequency_hz << " Hz, +-" << d.gait.amplitude_rad * kDeg << " deg\n";
+  if (is_shaped(d.fin) && !is_uniform(d.fin)) {
+    s << "fin " << d.fin.length_m * 100 << " cm chord, span " << span_at(d.fin, 0.0) * 100 << " -> "
+      << trailing_edge_span(d.fin) * 100 << " cm, thickness " << thickness_at(d.fin, 0.0) * 1000 << " -> "
+      << thickness_at(d.fin, 1.0) * 1000 << " mm, " << std::max<std::size_t>(1, d.fin.bands.size())
+      << " band(s), E " << band_at(d.fin, 0.0).youngs_modulus_pa * 1e-9 << " -> "
+      << band_at(d.fin, 1.0).youngs_modulus_pa * 1e-9 << " GPa, " << d.fin.segments << " segments; ";
+  } else {
+    const FinDef fin = is_shaped(d.fin) ? uniform_equivalent(d.fin) : d.fin;
+    s << "fin " << fin.length_m * 100 << " x " << fin.height_m * 100 << " cm, " << fin.thickness_m * 1000
+      << " mm, E = " << fin.youngs_modulus_pa * 1e-9 << " GPa, " << fin.segments << " segments; ";
+  }
+  s << d.gait.frequency_hz << " Hz, +-" << d.gait.amplitude_rad * kDeg << " deg\n";
   s << "fin stiffness      " << r.fin_stiffness_n_m << " N m\n";
   if (!r.valid) {
     s << "INVALID: " << r.error << '\n';
