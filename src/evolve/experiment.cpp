@@ -3,11 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <numbers>
 
 #include "core/json_reader.h"
 #include "evolve/experiment_algorithms.h"
+#include "evolve/graded_genome.h"
 #include "materials/material_database.h"
 #include "sim/design_io.h"
 #include "sim/simulation.h"
@@ -81,10 +83,11 @@ void validate(const ExperimentDef& e) {
   for (std::size_t i = 0; i < e.genes.size(); ++i) {
     const GeneDef& g = e.genes[i];
     const std::string field = "genes[" + std::to_string(i) + "]";
-    if (std::find(known.begin(), known.end(), g.name) == known.end())
+    if (std::find(known.begin(), known.end(), g.name) == known.end() && !is_graded_gene(g.name))
       throw InputError(field + ".name: '" + g.name +
                        "' is not a gene (expected one of: youngs_modulus_gpa, length_cm, height_cm, "
-                       "thickness_mm, frequency_hz, amplitude_deg, bias_deg, material)");
+                       "thickness_mm, frequency_hz, amplitude_deg, bias_deg, material, or a shaped, graded "
+                       "fin's span_k_cm, tip_thickness_mm, band_k_material, band_k_end)");
     if (g.name == "material" && !e.printable)
       throw InputError(field +
                        ".name: 'material' needs \"printable\": true (expected a printable experiment)");
@@ -103,9 +106,12 @@ void validate(const ExperimentDef& e) {
       std::any_of(e.genes.begin(), e.genes.end(), [](auto& g) { return g.name == "height_cm"; });
   if (e.printable) validate_printable(e);
   if (e.fixed_area_m2 < 0) reject("fixed_area_cm2", str(e.fixed_area_m2 * 1e4), ">= 0");
-  if (e.fixed_area_m2 > 0 && !has_length)
+  const bool has_spans =
+      std::any_of(e.genes.begin(), e.genes.end(), [](auto& g) { return g.name.rfind("span_", 0) == 0; });
+  if (e.fixed_area_m2 > 0 && !has_length && !has_spans)
     throw InputError("fixed_area_cm2: " + str(e.fixed_area_m2 * 1e4) +
-                     " needs a length_cm gene (expected one)");
+                     " needs a length_cm gene or span_k_cm genes (expected one)");
+  validate_graded(e);
   if (e.fixed_area_m2 > 0 && has_height)
     throw InputError("fixed_area_cm2: set together with a height_cm gene (expected one or the other)");
   validate(e.design);
@@ -140,11 +146,19 @@ void read_printable(JsonObjectReader& r, ExperimentDef& e) {
     if (!e.printable) throw InputError(r.field("materials") + ": given without \"printable\": true");
   }
   if (e.printable) e.materials = printable_choices(codes, r.field("materials"));
-  for (GeneDef& g : e.genes)
-    if (g.name == "material") {
+  if (const nlohmann::json* list = r.child("resins")) {
+    if (!list->is_array() || !std::all_of(list->begin(), list->end(), [](auto& c) { return c.is_string(); }))
+      throw InputError(r.field("resins") + ": is not an array of two base-resin codes");
+    for (const auto& c : *list) e.resins.push_back(c.get<std::string>());
+    e.band_materials = resin_pair_materials(e.resins, r.field("resins"));
+  }
+  for (GeneDef& g : e.genes) {
+    const bool band_material = g.name.rfind("band_", 0) == 0 && g.name.find("_material") != std::string::npos;
+    if (g.name == "material" || band_material) {
       g.min = 0.0;
-      g.max = static_cast<double>(e.materials.size());
+      g.max = static_cast<double>(band_material ? e.band_materials.size() : e.materials.size());
     }
+  }
 }
 
 // "design" (inline) or "design_file" (relative to the experiment's folder), not both.
@@ -211,6 +225,7 @@ nlohmann::json experiment_to_json(const ExperimentDef& e) {
     j["genes"].push_back(
         {{"name", g.name}, {"min", g.min}, {"max", g.max}, {"mutation_variance", g.mutation_variance}});
   if (e.fixed_area_m2 > 0) j["fixed_area_cm2"] = e.fixed_area_m2 * 1e4;
+  if (!e.resins.empty()) j["resins"] = e.resins;
   if (e.printable) {
     j["printable"] = true;
     j["materials"] = nlohmann::json::array();
@@ -252,13 +267,17 @@ FinDesign apply_genes(const ExperimentDef& e, const Genes& genes) {
       d.fin.loss_factor = m.loss_factor;
     }
   }
+  apply_graded_genes(e, genes, d);
   if (e.fixed_area_m2 > 0 && d.fin.length_m > 0) d.fin.height_m = e.fixed_area_m2 / d.fin.length_m;
   return d;
 }
 
 std::vector<GeneBounds> FinProblem::bounds() const {
   std::vector<GeneBounds> b;
-  for (const auto& g : experiment_.genes) b.push_back({g.min, g.max, g.name == "material"});
+  for (const auto& g : experiment_.genes)
+    b.push_back(
+        {g.min, g.max,
+         g.name == "material" || (is_graded_gene(g.name) && g.name.find("_material") != std::string::npos)});
   return b;
 }
 
@@ -269,18 +288,28 @@ namespace {
 double worst_case_speed_cm_s(const ExperimentDef& e, const Genes& genes, const FinDesign& design,
                              const SimulationResult& nominal) {
   double worst = nominal.mean_speed_m_s;
+  const auto simulate_at = [&](const std::function<void(FinDesign&)>& shift) {
+    FinDesign shifted = design;
+    shift(shifted);
+    const SimulationResult r = simulate(make_model(shifted));
+    worst = r.valid ? std::min(worst, r.mean_speed_m_s) : std::nan("");
+  };
   for (std::size_t i = 0; i < e.genes.size(); ++i) {
     if (e.genes[i].name != "material") continue;
     const double last = static_cast<double>(e.materials.size() - 1);
     const PrintableChoice& m =
         e.materials[static_cast<std::size_t>(std::clamp(std::floor(genes[i]), 0.0, last))];
-    for (const double modulus : {m.modulus_min_pa, m.modulus_max_pa}) {
-      FinDesign shifted = design;
-      shifted.fin.youngs_modulus_pa = modulus;
-      const SimulationResult r = simulate(make_model(shifted));
-      if (!r.valid) return std::nan("");
-      worst = std::min(worst, r.mean_speed_m_s);
-    }
+    for (const double modulus : {m.modulus_min_pa, m.modulus_max_pa})
+      simulate_at([&](FinDesign& d) { d.fin.youngs_modulus_pa = modulus; });
+  }
+  // A graded fin: every band at the soft end of its range, then every band at the stiff end.
+  for (const bool soft : {true, false}) {
+    if (design.fin.bands.empty() || e.band_materials.empty()) break;
+    simulate_at([&](FinDesign& d) {
+      for (FinBand& b : d.fin.bands)
+        for (const PrintableChoice& m : e.band_materials)
+          if (m.code == b.material_code) b.youngs_modulus_pa = soft ? m.modulus_min_pa : m.modulus_max_pa;
+    });
   }
   return worst * 100.0;
 }

@@ -24,6 +24,7 @@
 //   "printable": true,                       // the genome picks a material (gene "material") and a
 //                                            // thickness the printer can make instead of a free modulus
 //   "materials": ["FLX9870-DM", ...],         // printable only: the choice (default: every printable one)
+//   "resins": ["FLX930", "RGD835"],          // shaped, graded fins: see graded_genome.h for their genes
 //   "design": { a design object, see design_io.h } or "design_file": "paper_fin.json" (relative to
 //             the experiment file)
 // }
@@ -92,7 +93,9 @@ struct ExperimentDef {
   std::vector<GeneDef> genes;
   double fixed_area_m2 = 0.0;  // > 0: height follows length
   bool printable = false;
-  std::vector<PrintableChoice> materials;  // printable: softest first
+  std::vector<PrintableChoice> materials;       // printable: softest first
+  std::vector<std::string> resins;              // graded fins: the two base resins (graded_genome.h)
+  std::vector<PrintableChoice> band_materials;  // graded fins: the materials of that pair, softest first
   FinDesign design;
 };
 

@@ -147,11 +147,11 @@ void validate_algorithm_settings(const ExperimentDef& e) {
            "2 .. 6 for nsga2, from: " + objective_names());
   const bool worst_case = std::find(e.objectives.begin(), e.objectives.end(),
                                     ObjectiveKind::kWorstCaseSpeed) != e.objectives.end();
-  if (worst_case && !e.printable)
+  if (worst_case && !e.printable && e.band_materials.empty())
     throw InputError(
-        "objectives: 'worst_case_speed' needs \"printable\": true (expected a material gene: the worst case "
-        "is "
-        "taken over the material's modulus range)");
+        "objectives: 'worst_case_speed' needs \"printable\": true or graded bands (expected material genes: "
+        "the "
+        "worst case is taken over each material's modulus range)");
   const double per_run = e.algorithm == AlgorithmKind::kHillClimber ? 1.0 : e.population;
   if (e.runs * per_run > 1e6)
     reject("runs", std::to_string(e.runs),
