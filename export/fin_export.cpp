@@ -1,12 +1,14 @@
 #include "export/fin_export.h"
 
 #include <algorithm>
+#include <map>
 #include <set>
 #include <sstream>
 
 #include "core/error.h"
 #include "export/mesh_files.h"
 #include "sim/design_io.h"
+#include "sim/fin_shape.h"
 
 namespace finforge {
 namespace {
@@ -18,12 +20,30 @@ std::string mm(double m, int precision = 4) {
   return s.str();
 }
 
+// A fin whose material, span or thickness varies along the chord: one body per band, lofted.
+bool graded(const FinDesign& d) {
+  return is_shaped(d.fin) && !is_uniform(d.fin);
+}
+
+// What the solids are built from: a uniform fin however written is the plain rectangle.
+FinDesign solid_design(const FinDesign& d) {
+  if (!is_shaped(d.fin) || graded(d)) return d;
+  FinDesign plain = d;
+  plain.fin = uniform_equivalent(d.fin);
+  return plain;
+}
+
+double thinnest(const FinDef& fin) {
+  return std::min(thickness_at(fin, 0.0), thickness_at(fin, 1.0));
+}
+
 double footprint_x(const FinDesign& d, const ExportOptions& o) {
   return d.fin.length_m + (o.tab.enabled ? o.tab.length_m : 0.0);
 }
 
 double body_height(const FinDesign& d, const ExportOptions& o) {
-  return o.tab.enabled ? std::max(o.tab.thickness_m, d.fin.thickness_m) : d.fin.thickness_m;
+  const double thickest = std::max(thickness_at(d.fin, 0.0), thickness_at(d.fin, 1.0));
+  return o.tab.enabled ? std::max(o.tab.thickness_m, thickest) : thickest;
 }
 
 std::string describe(const std::string& name, const std::string& material, const TriangleMesh& mesh) {
@@ -46,6 +66,15 @@ void enforce(const std::vector<std::string>& problems, bool force, const std::st
 }
 
 const Material& blade_material(const FinDesign& d, const MaterialDatabase& db, const std::string& fin) {
+  for (std::size_t i = 0; graded(d) && i < d.fin.bands.size(); ++i) {
+    const std::string field = fin + "fin.bands[" + std::to_string(i) + "].material";
+    if (d.fin.bands[i].material_code.empty())
+      throw InputError(field + ": '' names no material (expected a database code for every band)");
+    const Material& m = db.at(d.fin.bands[i].material_code, field);
+    if (!m.printable_alone)
+      throw InputError(field + ": '" + m.code + "' does not print on its own (expected a fin material)");
+  }
+  if (graded(d) && !d.fin.bands.empty()) return db.at(d.fin.bands.front().material_code);
   if (d.fin.material_code.empty())
     throw InputError(fin +
                      "fin.material: '' names no material (expected a database code: bind one with "
@@ -66,7 +95,13 @@ std::string joined(const std::vector<std::string>& codes, const char* separator)
 // The materials fin i of a plate is printed in: its blade and (with a tab) the tab's.
 std::vector<const Material*> fin_materials(const FinDesign& d, const Material& tab, bool with_tab,
                                            const MaterialDatabase& db) {
-  std::vector<const Material*> out{&db.at(d.fin.material_code, "fin.material")};
+  std::vector<const Material*> out;
+  if (graded(d) && !d.fin.bands.empty()) {
+    for (std::size_t i = 0; i < d.fin.bands.size(); ++i)
+      out.push_back(&db.at(d.fin.bands[i].material_code, "fin.bands[" + std::to_string(i) + "].material"));
+  } else {
+    out.push_back(&db.at(d.fin.material_code, "fin.material"));
+  }
   if (with_tab) out.push_back(&tab);
   return out;
 }
@@ -113,9 +148,10 @@ void check_resins(const std::vector<FinDesign>& designs, const Material& tab, co
 std::vector<std::string> printability_problems(const FinDesign& d, const ExportOptions& o,
                                                const PrinterProfile& p) {
   std::vector<std::string> out;
-  if (d.fin.thickness_m < p.min_feature_m)
-    out.push_back("fin.thickness_mm: " + mm(d.fin.thickness_m) +
-                  " is thinner than the printer's minimum feature " + mm(p.min_feature_m));
+  if (thinnest(d.fin) < p.min_feature_m)
+    out.push_back(
+        std::string(thinnest(d.fin) < d.fin.thickness_m ? "fin.tip_thickness_mm: " : "fin.thickness_mm: ") +
+        mm(thinnest(d.fin)) + " is thinner than the printer's minimum feature " + mm(p.min_feature_m));
   if (o.tab.enabled && o.tab.thickness_m < p.min_feature_m)
     out.push_back("--tab-thickness: " + mm(o.tab.thickness_m) +
                   " is thinner than the printer's minimum feature " + mm(p.min_feature_m));
@@ -123,10 +159,10 @@ std::vector<std::string> printability_problems(const FinDesign& d, const ExportO
     out.push_back("--tab-thickness: " + mm(body_height(d, o)) +
                   " is taller than the printer's build height " + mm(p.tray_z_m));
   const double usable_x = p.tray_x_m - 2 * o.tray_margin_m, usable_y = p.tray_y_m - 2 * o.tray_margin_m;
-  const double long_side = std::max(footprint_x(d, o), d.fin.height_m);
-  const double short_side = std::min(footprint_x(d, o), d.fin.height_m);
+  const double long_side = std::max(footprint_x(d, o), max_span(d.fin));
+  const double short_side = std::min(footprint_x(d, o), max_span(d.fin));
   if (long_side > std::max(usable_x, usable_y) || short_side > std::min(usable_x, usable_y))
-    out.push_back("fin.length_cm: the fin's " + mm(footprint_x(d, o), 4) + " x " + mm(d.fin.height_m, 4) +
+    out.push_back("fin.length_cm: the fin's " + mm(footprint_x(d, o), 4) + " x " + mm(max_span(d.fin), 4) +
                   " footprint is larger than the tray's " + mm(usable_x, 4) + " x " + mm(usable_y, 4));
   return out;
 }
@@ -137,7 +173,7 @@ std::vector<PlateSlot> lay_out_plate(const std::vector<FinDesign>& designs, cons
   const double x_end = p.tray_x_m - o.tray_margin_m, y_end = p.tray_y_m - o.tray_margin_m;
   double column_x = o.tray_margin_m, column_width = 0.0, y = o.tray_margin_m;
   for (const FinDesign& d : designs) {
-    const double w = footprint_x(d, o), h = d.fin.height_m;
+    const double w = footprint_x(d, o), h = max_span(d.fin);
     if (y + h > y_end + 1e-12 && y > o.tray_margin_m) {  // next column
       column_x += column_width + o.spacing_m;
       column_width = 0.0;
@@ -155,11 +191,58 @@ std::vector<PlateSlot> lay_out_plate(const std::vector<FinDesign>& designs, cons
   return slots;
 }
 
-ExportSummary export_stl(const FinDesign& design, const ExportOptions& o, const MaterialDatabase& db,
+namespace {
+
+TriangleMesh appended(TriangleMesh a, const TriangleMesh& b) {
+  const auto offset = static_cast<std::uint32_t>(a.vertices.size());
+  a.vertices.insert(a.vertices.end(), b.vertices.begin(), b.vertices.end());
+  for (const auto& t : b.triangles) a.triangles.push_back({t[0] + offset, t[1] + offset, t[2] + offset});
+  return a;
+}
+
+// A graded fin as STL: the united solid at `path`, and one file per material beside it
+// (PATH_STEM_<CODE>.stl, the tab in PATH_STEM_tab_<CODE>.stl), as GrabCAD users assign materials per file.
+void export_graded_stl(const FinDesign& design, const ExportOptions& o, const MaterialDatabase& db,
+                       const std::string& path, bool ascii, ExportSummary& summary) {
+  const GradedSolids g = build_graded_solids(design.fin, o.tab);
+  const double dx = o.tab.enabled ? o.tab.length_m : 0.0;
+  const TriangleMesh whole = translated(united_solid(g.whole), dx, 0.0, 0.0);
+  std::map<std::string, TriangleMesh> per_material;  // bands of one material that do not touch: one file
+  for (const BandSolid& b : g.bands)
+    per_material[b.material_code] = appended(per_material[b.material_code], b.mesh);
+  const std::string stem =
+      path.size() > 4 && path.substr(path.size() - 4) == ".stl" ? path.substr(0, path.size() - 4) : path;
+  write_stl(path, whole, ascii);
+  summary.bodies.push_back(describe("fin", "all bands", whole));
+  for (const auto& [code, mesh] : per_material) {
+    const TriangleMesh placed = translated(mesh, dx, 0.0, 0.0);
+    write_stl(stem + "_" + code + ".stl", placed, ascii);
+    summary.bodies.push_back(describe(stem + "_" + code + ".stl", code, placed));
+  }
+  if (g.whole.tab) {
+    const std::string tab_code =
+        o.tab.material_code.empty() ? db.printer().default_tab_material : o.tab.material_code;
+    const TriangleMesh tab = translated(*g.whole.tab, dx, 0.0, 0.0);
+    write_stl(stem + "_tab_" + tab_code + ".stl", tab, ascii);
+    summary.bodies.push_back(describe(stem + "_tab_" + tab_code + ".stl", tab_code, tab));
+  }
+  summary.warnings.push_back(
+      "an STL carries no material: " + path +
+      " is the whole fin; the per-material files beside it carry each material by name");
+}
+
+}  // namespace
+
+ExportSummary export_stl(const FinDesign& given, const ExportOptions& o, const MaterialDatabase& db,
                          const std::string& path, bool ascii) {
   ExportSummary summary;
-  if (!design.fin.material_code.empty()) blade_material(design, db, "");
+  const FinDesign design = solid_design(given);
+  if (!design.fin.material_code.empty() || graded(design)) blade_material(design, db, "");
   enforce(printability_problems(design, o, db.printer()), o.force, "", summary.warnings);
+  if (graded(design)) {
+    export_graded_stl(design, o, db, path, ascii, summary);
+    return summary;
+  }
   const FinSolids solids = build_fin_solids(design.fin, o.tab);
   const double tab_length = o.tab.enabled ? o.tab.length_m : 0.0;
   const TriangleMesh solid = translated(united_solid(solids), tab_length, 0.0, 0.0);
@@ -221,16 +304,33 @@ ExportSummary export_3mf(const std::vector<FinDesign>& designs, const ExportOpti
   const std::vector<PlateSlot> slots = lay_out_plate(designs, o, db.printer());
   for (std::size_t i = 0; i < designs.size(); ++i) {
     const FinDesign& d = designs[i];
+    const FinDesign sd = solid_design(d);
     const std::string name = "fin" + std::to_string(i + 1);
-    const Material& blade = blade_material(d, db, "");
-    use(blade);
-    const FinSolids solids = build_fin_solids(d.fin, o.tab);
     const double dx = slots[i].x_m + (o.tab.enabled ? o.tab.length_m : 0.0);
-    job.bodies.push_back({name + " blade", translated(solids.blade, dx, slots[i].y_m, 0.0), blade.code});
-    if (solids.tab) {
-      use(tab_material);
+    if (graded(sd)) {  // one part of several bodies: a band each, and the tab
+      const GradedSolids g = build_graded_solids(sd.fin, o.tab);
+      for (std::size_t b = 0; b < g.bands.size(); ++b) {
+        const Material& m = db.at(g.bands[b].material_code);
+        use(m);
+        job.bodies.push_back({name + " band" + std::to_string(b + 1),
+                              translated(g.bands[b].mesh, dx, slots[i].y_m, 0.0), m.code, name});
+      }
+      if (g.whole.tab) {
+        use(tab_material);
+        job.bodies.push_back(
+            {name + " tab", translated(*g.whole.tab, dx, slots[i].y_m, 0.0), tab_material.code, name});
+      }
+    } else {
+      const Material& blade = blade_material(sd, db, "");
+      use(blade);
+      const FinSolids solids = build_fin_solids(sd.fin, o.tab);
       job.bodies.push_back(
-          {name + " tab", translated(*solids.tab, dx, slots[i].y_m, 0.0), tab_material.code});
+          {name + " blade", translated(solids.blade, dx, slots[i].y_m, 0.0), blade.code, ""});
+      if (solids.tab) {
+        use(tab_material);
+        job.bodies.push_back(
+            {name + " tab", translated(*solids.tab, dx, slots[i].y_m, 0.0), tab_material.code, ""});
+      }
     }
     nlohmann::json doc = design_to_json(d);
     doc["object_prefix"] = name;

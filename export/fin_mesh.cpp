@@ -10,6 +10,8 @@
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/boost/graph/helpers.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <regex>
@@ -241,6 +243,113 @@ TriangleMesh united_solid(const FinSolids& solids) {
     throw std::runtime_error("fin: the boolean union of blade and tab failed");
   TriangleMesh out = from_surface_mesh(std::move(united));
   require_sound(out, solids.blade_volume_m3 + solids.tab_volume_m3, "fin (blade and tab)");
+  return out;
+}
+
+namespace {
+
+// The blade's cross-section at a chord fraction: y in [y_lo, y_hi], z in [z_lo, z_hi].
+struct Station {
+  double x, y_lo, y_hi, z_lo, z_hi;
+};
+
+Station station_at(const FinDef& fin, double s, double y_mid, double z_mid) {
+  const double d = span_at(fin, s), h = thickness_at(fin, s);
+  return {s * fin.length_m, y_mid - 0.5 * d, y_mid + 0.5 * d, z_mid - 0.5 * h, z_mid + 0.5 * h};
+}
+
+// A closed loft through the stations (x increasing): box()'s topology between each pair, caps at the
+// ends. Each side quad is planar: y or z is linear in x along it.
+TriangleMesh loft(const std::vector<Station>& stations) {
+  TriangleMesh m;
+  for (const Station& st : stations)
+    for (int i = 0; i < 4; ++i)
+      m.vertices.push_back({st.x, i & 1 ? st.y_hi : st.y_lo, i & 2 ? st.z_hi : st.z_lo});
+  // box() vertex b = x + 2y + 4z maps to station k + x, corner y + 2z.
+  const auto at = [](std::uint32_t k, std::uint32_t b) {
+    return 4 * (k + (b & 1)) + ((b >> 1) & 1) + 2 * ((b >> 2) & 1);
+  };
+  const std::array<std::array<std::uint32_t, 3>, 8> sides = {
+      {{0, 2, 3}, {0, 3, 1}, {4, 5, 7}, {4, 7, 6}, {0, 1, 5}, {0, 5, 4}, {2, 6, 7}, {2, 7, 3}}};
+  const auto n = static_cast<std::uint32_t>(stations.size());
+  for (std::uint32_t k = 0; k + 1 < n; ++k)
+    for (const auto& t : sides) m.triangles.push_back({at(k, t[0]), at(k, t[1]), at(k, t[2])});
+  for (const auto& t : std::array<std::array<std::uint32_t, 3>, 2>{{{0, 4, 6}, {0, 6, 2}}})
+    m.triangles.push_back({at(0, t[0]), at(0, t[1]), at(0, t[2])});
+  for (const auto& t : std::array<std::array<std::uint32_t, 3>, 2>{{{1, 3, 7}, {1, 7, 5}}})
+    m.triangles.push_back({at(n - 2, t[0]), at(n - 2, t[1]), at(n - 2, t[2])});
+  return m;
+}
+
+// The stations of [a, b]: its ends and every profile point inside.
+std::vector<Station> stations_between(const FinDef& fin, double a, double b, double y_mid, double z_mid) {
+  std::vector<double> at = {a};
+  for (const auto& p : fin.span_profile)
+    if (p.chord_fraction > a && p.chord_fraction < b) at.push_back(p.chord_fraction);
+  at.push_back(b);
+  std::vector<Station> out;
+  for (const double s : at) out.push_back(station_at(fin, s, y_mid, z_mid));
+  return out;
+}
+
+// L x the integral of d h over [a, b]: Simpson's rule, exact on each linear piece of d and h.
+double loft_volume(const FinDef& fin, double a, double b) {
+  const std::vector<Station> st = stations_between(fin, a, b, 0.0, 0.0);
+  double v = 0.0;
+  for (std::size_t k = 0; k + 1 < st.size(); ++k) {
+    const double s0 = st[k].x / fin.length_m, s1 = st[k + 1].x / fin.length_m, sm = 0.5 * (s0 + s1);
+    const auto area = [&](double s) { return span_at(fin, s) * thickness_at(fin, s); };
+    v += (st[k + 1].x - st[k].x) * (area(s0) + 4.0 * area(sm) + area(s1)) / 6.0;
+  }
+  return v;
+}
+
+}  // namespace
+
+double max_span(const FinDef& fin) {
+  double d = fin.span_profile.empty() ? fin.height_m : 0.0;
+  for (const auto& p : fin.span_profile) d = std::max(d, p.span_m);
+  return d;
+}
+
+GradedSolids build_graded_solids(const FinDef& fin, const TabDef& tab) {
+  // The tab over the root span, from the rectangle of the root's span and thickness.
+  FinDef root = fin;
+  root.height_m = span_at(fin, 0.0);
+  root.thickness_m = thickness_at(fin, 0.0);
+  root.span_profile.clear();
+  root.bands.clear();
+  root.tip_thickness_m = 0.0;
+  GradedSolids out;
+  out.whole = build_fin_solids(root, tab);
+  const double tab_t = tab.enabled ? tab.thickness_m : root.thickness_m;
+  const double y_mid = 0.5 * root.height_m, z_mid = 0.5 * tab_t;
+  out.whole.blade = loft(stations_between(fin, 0.0, 1.0, y_mid, z_mid));
+  out.whole.blade_volume_m3 = loft_volume(fin, 0.0, 1.0);
+  require_sound(out.whole.blade, out.whole.blade_volume_m3, "blade");
+  // Bands, consecutive ones of one material merged.
+  std::vector<BandSolid> bands;
+  double start = 0.0;
+  const std::vector<FinBand> list = fin.bands.empty() ? std::vector<FinBand>{band_at(fin, 0.0)} : fin.bands;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const bool last = i + 1 == list.size();
+    if (!last && list[i + 1].material_code == list[i].material_code) continue;
+    const double end = last ? 1.0 : list[i].end_fraction;
+    BandSolid b{loft(stations_between(fin, start, end, y_mid, z_mid)), loft_volume(fin, start, end),
+                list[i].material_code, start, end};
+    require_sound(b.mesh, b.volume_m3,
+                  "band " + std::to_string(bands.size() + 1) + " (" + b.material_code + ")");
+    bands.push_back(std::move(b));
+    start = end;
+  }
+  out.bands = std::move(bands);
+  // Everything moved up so the flare's widest span sits on y = 0 .. max span, as a rectangle's does.
+  const double y_shift = 0.5 * (max_span(fin) - root.height_m);
+  if (y_shift > 0) {
+    out.whole.blade = translated(std::move(out.whole.blade), 0.0, y_shift, 0.0);
+    if (out.whole.tab) out.whole.tab = translated(std::move(*out.whole.tab), 0.0, y_shift, 0.0);
+    for (auto& b : out.bands) b.mesh = translated(std::move(b.mesh), 0.0, y_shift, 0.0);
+  }
   return out;
 }
 

@@ -64,6 +64,29 @@ FinSolids build_fin_solids(const FinDef& fin, const TabDef& tab);
 // The blade and tab as one solid (CGAL boolean union), for formats without bodies (STL); checked.
 TriangleMesh united_solid(const FinSolids& solids);
 
+// A shaped, graded fin (docs/shaped-fins.md): the planform extruded through h(s), symmetric about the
+// root's mid-span (y = d(0)/2) and the tab's mid-plane, cut into one body per band at the band
+// boundaries. Consecutive bands of one material are one body. Neighbouring bodies share their
+// boundary face exactly (the same four vertices), and their volumes sum to the blade's.
+struct BandSolid {
+  TriangleMesh mesh;
+  double volume_m3 = 0.0;  // analytic: L x the integral of d h over the band
+  std::string material_code;
+  double start_fraction = 0.0, end_fraction = 1.0;
+};
+
+struct GradedSolids {
+  FinSolids whole;               // the whole blade (one loft) and the tab over the root span
+  std::vector<BandSolid> bands;  // root to tip
+};
+
+// Every body checked like build_fin_solids' (closed, 2-manifold, outward, no self-intersection, volume
+// within 0.1 % of the analytic one).
+GradedSolids build_graded_solids(const FinDef& fin, const TabDef& tab);
+
+// The span the fin's solid covers, m: the largest span of its profile (the height for a rectangle).
+double max_span(const FinDef& fin);
+
 // The mesh moved by (dx, dy, dz), m.
 TriangleMesh translated(TriangleMesh mesh, double dx, double dy, double dz);
 

@@ -83,6 +83,7 @@ struct Handle {
   Handle() = default;
   Handle(const Handle&) = delete;
   Handle& operator=(const Handle&) = delete;
+  Handle(Handle&& other) noexcept : p(other.p) { other.p = nullptr; }
   ~Handle() {
     if (p != nullptr) lib3mf_release(p);
   }
@@ -120,6 +121,37 @@ void write_stl(const std::string& path, const TriangleMesh& mesh, bool ascii) {
   });
 }
 
+namespace {
+
+// Each part as a components object over its bodies' mesh objects, with one build item.
+void add_parts(PLib3MFBase* model, const std::vector<std::string>& order,
+               std::map<std::string, std::vector<Handle>>& objects, const PrintJob& job) {
+  const std::string identity = job.metadata.count("Description") ? job.metadata.at("Description") : "";
+  for (const std::string& part : order) {
+    Handle components;
+    check(lib3mf_model_addcomponentsobject(model, &components.p), "adding a part", model);
+    check(lib3mf_object_setnameutf8(components.p, part.c_str()), "naming a part", components.p);
+    check(lib3mf_object_setuuidutf8(components.p, uuid_v5("part " + part + " " + identity).c_str()),
+          "setting a part's UUID", components.p);
+    int k = 0;
+    for (Handle& object : objects[part]) {
+      Handle component;
+      check(lib3mf_componentsobject_addcomponent(components.p, object.p, nullptr, &component.p),
+            "adding a body to a part", components.p);
+      check(
+          lib3mf_component_setuuidutf8(
+              component.p, uuid_v5("component " + part + " " + std::to_string(k++) + " " + identity).c_str()),
+          "setting a component's UUID", component.p);
+    }
+    Handle item;
+    check(lib3mf_model_addbuilditem(model, components.p, nullptr, &item.p), "adding a build item", model);
+    check(lib3mf_builditem_setuuidutf8(item.p, uuid_v5("item " + part + " " + identity).c_str()),
+          "setting a build item's UUID", item.p);
+  }
+}
+
+}  // namespace
+
 void write_3mf(const std::string& path, const PrintJob& job) {
   Handle model;
   check(lib3mf_createmodel(&model.p), "creating a model");
@@ -141,6 +173,8 @@ void write_3mf(const std::string& path, const PrintJob& job) {
     check(lib3mf_basematerial_setdisplaycolorrgba(group.p, index, r, g, b, 255), "setting a colour", group.p);
     material_index[m.name] = index;
   }
+  std::vector<std::string> part_order;
+  std::map<std::string, std::vector<Handle>> part_objects;
   for (const PrintBody& body : job.bodies) {
     const auto found = material_index.find(body.material_name);
     if (found == material_index.end())
@@ -168,11 +202,18 @@ void write_3mf(const std::string& path, const PrintJob& job) {
     const std::string identity = job.metadata.count("Description") ? job.metadata.at("Description") : "";
     check(lib3mf_object_setuuidutf8(object.p, uuid_v5("object " + body.name + " " + identity).c_str()),
           "setting an object's UUID", object.p);
+    if (!body.part.empty()) {
+      if (std::find(part_order.begin(), part_order.end(), body.part) == part_order.end())
+        part_order.push_back(body.part);
+      part_objects[body.part].push_back(std::move(object));
+      continue;
+    }
     Handle item;
     check(lib3mf_model_addbuilditem(model.p, object.p, nullptr, &item.p), "adding a build item", model.p);
     check(lib3mf_builditem_setuuidutf8(item.p, uuid_v5("item " + body.name + " " + identity).c_str()),
           "setting a build item's UUID", item.p);
   }
+  add_parts(model.p, part_order, part_objects, job);
   check(lib3mf_model_setbuilduuidutf8(
             model.p,
             uuid_v5("build " + (job.metadata.count("Description") ? job.metadata.at("Description") : ""))
@@ -316,6 +357,28 @@ ReadThreeMf read_3mf(const std::string& path) {
     Handle object;
     check(lib3mf_resourceiterator_getcurrent(objects.p, &object.p), "reading an object", objects.p);
     out.objects.push_back(read_object(object.p, materials));
+  }
+  Handle parts;
+  check(lib3mf_model_getcomponentsobjects(model.p, &parts.p), "listing parts", model.p);
+  while (lib3mf_resourceiterator_movenext(parts.p, &more) == LIB3MF_OK && more) {
+    Handle part;
+    check(lib3mf_resourceiterator_getcurrent(parts.p, &part.p), "reading a part", parts.p);
+    std::pair<std::string, std::vector<std::string>> entry;
+    entry.first = read_string([&](LPSTR buffer, ULONG size, ULONG* needed) {
+      return lib3mf_object_getnameutf8(part.p, buffer, size, needed);
+    });
+    DWORD count = 0;
+    lib3mf_componentsobject_getcomponentcount(part.p, &count);
+    for (DWORD i = 0; i < count; ++i) {
+      Handle component, object;
+      check(lib3mf_componentsobject_getcomponent(part.p, i, &component.p), "reading a component", part.p);
+      check(lib3mf_component_getobjectresource(component.p, &object.p), "reading a component's object",
+            component.p);
+      entry.second.push_back(read_string([&](LPSTR buffer, ULONG size, ULONG* needed) {
+        return lib3mf_object_getnameutf8(object.p, buffer, size, needed);
+      }));
+    }
+    out.parts.push_back(std::move(entry));
   }
   Handle items;
   check(lib3mf_model_getbuilditems(model.p, &items.p), "listing build items", model.p);

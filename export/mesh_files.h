@@ -20,6 +20,9 @@ struct PrintBody {
   std::string name;           // "fin1 blade"
   TriangleMesh mesh;          // placed on the tray, m
   std::string material_name;  // the base material it is made of (a database code)
+  // "": a build item of its own. Otherwise the part it belongs to: the bodies of one part become one
+  // components object (one build item), so a slicer places them as one multi-material part.
+  std::string part;
 };
 
 struct PrintMaterial {
@@ -52,6 +55,8 @@ struct ReadThreeMf {
   std::vector<std::string> material_names;
   std::map<std::string, std::string> metadata;
   int build_items = 0;
+  // Components objects: the part's name and the names of its mesh objects, in order.
+  std::vector<std::pair<std::string, std::vector<std::string>>> parts;
 };
 
 ReadThreeMf read_3mf(const std::string& path);

@@ -9,6 +9,7 @@
 #include <filesystem>
 
 #include "export/fin_export.h"
+#include "support/export_designs.h"
 #include "support/test_files.h"
 
 namespace finforge {
@@ -64,6 +65,27 @@ TEST(Slicer, AcceptsAndSlicesThe3mf) {
   parse_holes("2x2mm@10mm", "--holes", o.tab);
   export_3mf({printed_fin()}, o, default_material_database(), (dir / "fin.3mf").string());
   expect_sliceable(dir / "fin.3mf");
+}
+
+// A graded fin: every file manifold and sliceable. PrusaSlicer's command line loads a 3MF components
+// object as separate objects (prusa3d/PrusaSlicer#11474: no option to load it as one multi-part
+// object); the part structure itself is checked by reading the file back (graded_export_test).
+TEST(Slicer, AcceptsAndSlicesAGradedFinsFiles) {
+  REQUIRE_SLICER();
+  const auto dir = scratch_dir("slicer_graded");
+  const ExportOptions o = testing_support::with_holes();
+  export_3mf({testing_support::graded_fin()}, o, default_material_database(), (dir / "fin.3mf").string());
+  export_stl(testing_support::graded_fin(), o, default_material_database(), (dir / "fin.stl").string(),
+             false);
+  expect_sliceable(dir / "fin.3mf");
+  for (const char* name :
+       {"fin.stl", "fin_FLX9895-DM.stl", "fin_FLX9885-DM.stl", "fin_FLX9870-DM.stl", "fin_tab_RGD835.stl"}) {
+    const testing_support::CommandResult info =
+        run_shell("timeout 120 prusa-slicer --info " + (dir / name).string());
+    EXPECT_NE(info.out.find("manifold = yes"), std::string::npos) << name << info.out;
+    EXPECT_EQ(info.out.find("manifold = no"), std::string::npos) << name << info.out;
+  }
+  expect_sliceable(dir / "fin.stl");
 }
 
 }  // namespace

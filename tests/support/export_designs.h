@@ -25,3 +25,22 @@ inline ExportOptions with_holes() {
 }
 
 }  // namespace finforge::testing_support
+
+namespace finforge::testing_support {
+
+// examples/shaped_graded_fin.json's fin: 2.0 -> 3.2 cm flare, 1.5 -> 0.8 mm taper, three Tango +
+// VeroWhitePlus bands (FLX9895-DM to 35 %, FLX9885-DM to 70 %, FLX9870-DM to the tip).
+inline FinDesign graded_fin() {
+  FinDesign d;
+  d.fin.segments = 10;
+  d.fin.thickness_m = 1.5e-3;
+  d.fin.tip_thickness_m = 0.8e-3;
+  d.fin.span_profile = {{0.0, 0.020}, {1.0, 0.032}};
+  d.fin.bands = {{0.35, 16.9e6, 1160.0, 0.0, 0.0, "FLX9895-DM"},
+                 {0.7, 9.09e6, 1160.0, 0.0, 0.0, "FLX9885-DM"},
+                 {1.0, 5.29e6, 1160.0, 0.0, 0.0, "FLX9870-DM"}};
+  d.fin.material_code = "FLX9895-DM";
+  return d;
+}
+
+}  // namespace finforge::testing_support
