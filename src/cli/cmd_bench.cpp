@@ -6,6 +6,7 @@
 #include "cli/commands.h"
 #include "core/error.h"
 #include "evolve/optimizer_benchmark.h"
+#include "sim/design_io.h"
 #include "sim/simulation.h"
 
 namespace finforge::cli {
@@ -17,11 +18,11 @@ struct BenchArgs {
   int seeds = 10;
   int threads = 0;
   std::string examples = "examples";
+  std::string design;  // "": the paper fin
 };
 
 // Evaluations per second of the paper fin (10 simulated seconds at the default step) on this thread.
-double evaluations_per_second(int segments, double min_seconds) {
-  FinDesign design;
+double evaluations_per_second(FinDesign design, int segments, double min_seconds) {
   design.fin.segments = segments;
   const FishModel model = make_model(design);
   simulate(model);  // warm-up
@@ -50,11 +51,12 @@ int run_optimizer_bench(const BenchArgs& args) {
 
 int run_bench(const BenchArgs& args) {
   if (args.optimizers) return run_optimizer_bench(args);
-  const FinDesign defaults;
-  std::cout << "paper fin, " << defaults.simulation.duration_s
+  const FinDesign defaults = args.design.empty() ? FinDesign{} : read_design_file(args.design);
+  std::cout << (args.design.empty() ? std::string("paper fin") : args.design) << ", "
+            << defaults.simulation.duration_s
             << " s simulated at dt = " << defaults.simulation.time_step_s * 1000 << " ms, one thread\n";
   for (const int segments : {3, 10}) {
-    const double rate = evaluations_per_second(segments, args.seconds);
+    const double rate = evaluations_per_second(defaults, segments, args.seconds);
     std::cout << "  " << segments << " segments: " << rate << " evaluations/s (" << 1000.0 / rate
               << " ms each)\n";
   }
@@ -69,6 +71,7 @@ void register_bench(CLI::App& app, int& status) {
       "bench",
       "Measure simulator throughput (evaluations per second), or with --optimizers the optimisers' cost.");
   c->add_option("--seconds", args->seconds, "minimum measuring time per case, s [default 3]");
+  c->add_option("--design", args->design, "the design to time instead of the paper fin (a shaped fin, say)");
   c->add_flag("--optimizers", args->optimizers,
               "instead: simulations each optimiser needs to reach the best known fitness (README table)");
   c->add_option("--seeds", args->seeds, "--optimizers: runs per algorithm and problem [default 10]");

@@ -105,9 +105,66 @@ void stage_evolve(const PipelineDef& p, const PipelineOptions& o, const fs::path
   run_evolution(p.experiment, e);
 }
 
+std::string joined_resins(const MaterialDatabase& db, const std::vector<const Material*>& materials) {
+  std::string out;
+  for (const auto& r : resins_needed(materials)) {
+    const Material* m = db.find(r);
+    out += (out.empty() ? "" : " and ") + r + (m ? " (" + m->name + ")" : "");
+  }
+  return out;
+}
+
+bool graded(const FinDesign& d) {
+  return !d.fin.bands.empty() && !is_uniform(d.fin);
+}
+
+// Every material the blade is printed in: each band's, or the one bound material.
+std::vector<const Material*> blade_materials(const MaterialDatabase& db, const FinDesign& d) {
+  std::vector<const Material*> out;
+  if (graded(d)) {
+    for (std::size_t i = 0; i < d.fin.bands.size(); ++i)
+      out.push_back(&db.at(d.fin.bands[i].material_code, "fin.bands[" + std::to_string(i) + "].material"));
+  } else {
+    out.push_back(&db.at(d.fin.material_code, "fin.material"));
+  }
+  return out;
+}
+
+// A graded fin's bands are database materials already (its genome picks them from one resin pair):
+// nothing to match, the bands are recorded.
+void record_graded_bands(const MaterialDatabase& db, const FinDesign& best, const fs::path& dir) {
+  nlohmann::json bands = nlohmann::json::array();
+  double start = 0.0;
+  for (const FinBand& b : best.fin.bands) {
+    const Material& m = db.at(b.material_code, "fin.bands.material");
+    bands.push_back({{"code", m.code},
+                     {"name", m.name},
+                     {"start_fraction", start},
+                     {"end_fraction", b.end_fraction},
+                     {"modulus_min_mpa", m.modulus_pa->min / 1e6},
+                     {"modulus_max_mpa", m.modulus_pa->max / 1e6}});
+    start = b.end_fraction;
+  }
+  FinDesign printable = best;
+  printable.description =
+      "Evolved shaped, graded fin, printed as evolved: every band is a database material of " +
+      joined_resins(db, blade_materials(db, best)) + ".";
+  fs::create_directories(dir / "match");
+  const nlohmann::json j = {{"graded", true},
+                            {"chosen", best.fin.bands.front().material_code},
+                            {"bands", bands},
+                            {"matches", nlohmann::json::array()}};
+  write_file_atomically((dir / "match" / "matches.json").string(), j.dump(2) + "\n");
+  write_design_file((dir / "match" / "printable_design.json").string(), printable);
+}
+
 void stage_match(const PipelineDef& p, const fs::path& dir, std::vector<std::string>& warnings) {
   const MaterialDatabase& db = default_material_database();
   const FinDesign best = read_design_file((dir / "evolve" / "best_design.json").string());
+  if (graded(best)) {
+    record_graded_bands(db, best, dir);
+    return;
+  }
   MatchReport report = rank_materials(db, best.fin.youngs_modulus_pa);
   MatchOptions options = p.match;
   options.threads = p.threads;
@@ -142,19 +199,24 @@ std::string tab_material_for(const MaterialDatabase& db, const FinDesign& printa
                              std::vector<std::string>& warnings) {
   const std::string configured =
       o.tab.material_code.empty() ? db.printer().default_tab_material : o.tab.material_code;
-  const Material& blade = db.at(printable.fin.material_code, "fin.material");
+  const std::vector<const Material*> blade = blade_materials(db, printable);
+  const auto with = [&](const Material* extra) {
+    std::vector<const Material*> all = blade;
+    all.push_back(extra);
+    return all;
+  };
   const auto loaded = static_cast<std::size_t>(db.printer().model_materials_loaded);
-  if (!o.tab.enabled || resins_needed({&blade, &db.at(configured, "tab_material")}).size() <= loaded)
+  if (!o.tab.enabled || resins_needed(with(&db.at(configured, "tab_material"))).size() <= loaded)
     return configured;
-  for (const auto& slot : blade.resin_slots())
+  for (const auto& slot : blade.front()->resin_slots())
     for (const std::string& code : slot) {
       const Material* r = db.find(code);
       if (r && r->printable_alone && r->modulus_pa && r->modulus_pa->min > 1e9 &&
-          resins_needed({&blade, r}).size() <= loaded) {
+          resins_needed(with(r)).size() <= loaded) {
         warnings.push_back(
-            "export: the tab is printed in " + code + " (" + r->name + "), a resin " + blade.code +
+            "export: the tab is printed in " + code + " (" + r->name + "), a resin " + blade.front()->code +
             " is mixed from, so that fin and tab print in one job (" + configured + " would need " +
-            std::to_string(resins_needed({&blade, &db.at(configured, "tab_material")}).size()) + " resins)");
+            std::to_string(resins_needed(with(&db.at(configured, "tab_material"))).size()) + " resins)");
         return code;
       }
     }
@@ -167,11 +229,13 @@ FinDesign reference_fin(const PipelineDef& p, const FinDesign& printable, const 
   const MaterialDatabase& db = default_material_database();
   const MatchReport ranked = rank_materials(db, p.reference_modulus_pa);
   const Material* m = ranked.matches.front().material;
-  const Material* blade = &db.at(printable.fin.material_code, "fin.material");
-  const Material* tab = &db.at(tab_code, "tab_material");
+  std::vector<const Material*> plate = blade_materials(db, printable);
+  plate.push_back(&db.at(tab_code, "tab_material"));
   for (const MaterialMatch& candidate : ranked.matches) {
     if (!candidate.contains_target) break;
-    if (resins_needed({blade, tab, candidate.material}).size() <=
+    std::vector<const Material*> with_reference = plate;
+    with_reference.push_back(candidate.material);
+    if (resins_needed(with_reference).size() <=
         static_cast<std::size_t>(db.printer().model_materials_loaded)) {
       m = candidate.material;
       break;

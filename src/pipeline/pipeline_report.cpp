@@ -40,6 +40,20 @@ std::string svg_image(const std::string& svg, const std::string& alt) {
 
 std::string design_rows(const FinDesign& d) {
   std::ostringstream o;
+  if (!d.fin.span_profile.empty() || d.fin.tip_thickness_m > 0 || d.fin.bands.size() > 1) {
+    o << "<tr><td>chord, span (root &rarr; tip), thickness (root &rarr; tip)</td><td>"
+      << num(d.fin.length_m * 100) << " cm, " << num(span_at(d.fin, 0.0) * 100) << " &rarr; "
+      << num(span_at(d.fin, 1.0) * 100) << " cm, " << num(thickness_at(d.fin, 0.0) * 1e3) << " &rarr; "
+      << num(thickness_at(d.fin, 1.0) * 1e3) << " mm</td></tr>"
+      << "<tr><td>bands</td><td>";
+    for (const auto& b : d.fin.bands)
+      o << xml_escape(b.material_code) << " (" << num(b.youngs_modulus_pa / 1e6) << " MPa) to "
+        << num(b.end_fraction, 3) << "; ";
+    o << "</td></tr><tr><td>stiffness K = 1 / &int; ds / EI</td><td>" << num(fin_stiffness(d.fin))
+      << " N m</td></tr><tr><td>gait</td><td>" << num(d.gait.frequency_hz) << " Hz, &plusmn;"
+      << num(d.gait.amplitude_rad * 180 / 3.141592653589793) << "&deg;</td></tr>";
+    return o.str();
+  }
   o << "<tr><td>length x height x thickness</td><td>" << num(d.fin.length_m * 100) << " x "
     << num(d.fin.height_m * 100) << " cm x " << num(d.fin.thickness_m * 1e3) << " mm</td></tr>"
     << "<tr><td>Young's modulus</td><td>" << num(d.fin.youngs_modulus_pa / 1e6) << " MPa</td></tr>"
@@ -133,8 +147,41 @@ StageOutputs read_stage_outputs(const fs::path& dir) {
 
 struct ReportFigures {
   std::string fin_svg, beat_svg;
-  SimulationResult run;  // the printable design's simulation the tail-beat frames come from
+  std::string stiffness_svg;  // graded fins: EI(s) along the chord
+  SimulationResult run;       // the printable design's simulation the tail-beat frames come from
 };
+
+// EI(s) = E'(s) d(s) h(s)^3 / 12 along the chord, one series per band.
+std::string stiffness_profile_svg(const FinDef& fin) {
+  static const std::vector<std::string> palette = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728",
+                                                   "#9467bd", "#8c564b", "#e377c2", "#7f7f7f"};
+  std::vector<PlotSeries> series;
+  const std::vector<FinBand> bands = fin.bands.empty() ? std::vector<FinBand>{band_at(fin, 0.0)} : fin.bands;
+  double start = 0.0;
+  for (std::size_t b = 0; b < bands.size(); ++b) {
+    PlotSeries line{bands[b].material_code.empty() ? "band " + std::to_string(b + 1) : bands[b].material_code,
+                    {},
+                    {},
+                    {},
+                    palette[b % palette.size()]};
+    for (int k = 0; k <= 40; ++k) {
+      const double s = start + (bands[b].end_fraction - start) * k / 40.0, h = thickness_at(fin, s);
+      const double e = bands[b].poisson_ratio > 0 ? bands[b].youngs_modulus_pa /
+                                                        (1 - bands[b].poisson_ratio * bands[b].poisson_ratio)
+                                                  : bands[b].youngs_modulus_pa;
+      line.x.push_back(s * fin.length_m * 100.0);
+      line.y.push_back(e * span_at(fin, s) * h * h * h / 12.0);
+    }
+    series.push_back(line);
+    start = bands[b].end_fraction;
+  }
+  PlotSpec spec;
+  spec.title = "Bending stiffness EI(s) along the chord, by band";
+  spec.x_label = "chord position (cm from the servo)";
+  spec.y_label = "EI (N m^2)";
+  spec.series = series;
+  return render_svg(spec);
+}
 
 // The fin drawn from the exported 3MF and its motion over a tail-beat; both also written to DIR/report/.
 ReportFigures make_figures(const fs::path& dir, const FinDesign& printable) {
@@ -156,6 +203,11 @@ ReportFigures make_figures(const fs::path& dir, const FinDesign& printable) {
   f.beat_svg = render_tail_beat_svg(recorder.frames(), printable, 10,
                                     "Fin motion over the last tail-beat (printable design)");
   fs::create_directories(dir / "report");
+  if (!printable.fin.bands.empty() || !printable.fin.span_profile.empty() ||
+      printable.fin.tip_thickness_m > 0) {
+    f.stiffness_svg = stiffness_profile_svg(printable.fin);
+    write_file_atomically((dir / "report" / "stiffness_profile.svg").string(), f.stiffness_svg);
+  }
   write_file_atomically((dir / "report" / "fin.svg").string(), f.fin_svg);
   write_file_atomically((dir / "report" / "tail_beat.svg").string(), f.beat_svg);
   return f;
@@ -203,7 +255,24 @@ void write_designs(std::ostream& o, const StageOutputs& s) {
     << design_rows(s.printable) << "</table>\n<p>" << xml_escape(s.printable.description) << "</p>\n";
 }
 
-void write_matches(std::ostream& o, const StageOutputs& s) {
+void write_graded_bands(std::ostream& o, const StageOutputs& s, const ReportFigures& f) {
+  o << "<h2>3. Materials: the evolved bands</h2>\n<p>Each band is a database material of one resin pair, "
+       "chosen by the genome, so there is nothing to match; the fin prints as one job.</p>\n"
+       "<table><tr><th>band (chord fraction)</th><th>material</th><th>E range (MPa)</th></tr>\n";
+  for (const auto& b : s.matches["bands"])
+    o << "<tr><td>" << num(b["start_fraction"].get<double>(), 3) << " &ndash; "
+      << num(b["end_fraction"].get<double>(), 3) << "</td><td>" << xml_escape(b["code"].get<std::string>())
+      << " (" << xml_escape(b["name"].get<std::string>()) << ")</td><td>"
+      << num(b["modulus_min_mpa"].get<double>()) << " &ndash; " << num(b["modulus_max_mpa"].get<double>())
+      << "</td></tr>\n";
+  o << "</table>\n" << svg_image(f.stiffness_svg, "stiffness profile EI(s)") << '\n';
+}
+
+void write_matches(std::ostream& o, const StageOutputs& s, const ReportFigures& f) {
+  if (s.matches.value("graded", false)) {
+    write_graded_bands(o, s, f);
+    return;
+  }
   o << "<h2>3. Material matches</h2>\n<p>Target " << num(s.matches["target_modulus_mpa"].get<double>())
     << " MPa; ranked by " << xml_escape(s.matches.value("ranking", std::string("log distance")))
     << ". Each speed range spans the material's modulus range (and, robust, the printer's thickness error). "
@@ -271,7 +340,7 @@ std::string write_pipeline_report(const PipelineDef& p, const std::string& dir_t
   std::ostringstream o;
   write_head_and_evolution(o, p, outputs, dir);
   write_designs(o, outputs);
-  write_matches(o, outputs);
+  write_matches(o, outputs, figures);
   write_fin_and_motion(o, outputs, figures);
   write_plan(o, outputs);
   write_warnings_and_files(o, state, dir);

@@ -1,0 +1,52 @@
+// `finforge run` on a shaped, graded fin: the bands are recorded instead of matched, and the run ends
+// with a one-part multi-material 3MF, per-material STLs, a trial plate in one job, the plan and a report
+// with the stiffness profile.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "core/json_reader.h"
+#include "export/mesh_files.h"
+#include "pipeline/pipeline.h"
+#include "support/test_files.h"
+
+namespace finforge {
+namespace {
+
+using testing_support::read_text;
+using testing_support::scratch_dir;
+
+TEST(PipelineGraded, EndsWithAMultiMaterialPartPerMaterialStlsATrialPlanAndAReport) {
+  nlohmann::json experiment = read_json_file(FINFORGE_SOURCE_DIR "/examples/shaped_graded_ga.json");
+  experiment.erase("design");
+  experiment["design_file"] = FINFORGE_SOURCE_DIR "/examples/shaped_graded_fin.json";  // 10 s, 10 segments
+  experiment["runs"] = 1;
+  experiment["population"] = 8;
+  experiment["generations"] = 2;
+  const nlohmann::json pipeline = {
+      {"experiment", experiment}, {"trials", {{"replicates", 2}}}, {"threads", 2}};
+  const auto dir = scratch_dir("pipeline_graded");
+  PipelineOptions o;
+  o.out_dir = dir.string();
+  run_pipeline(pipeline_from_json(pipeline, "pipeline.json", FINFORGE_SOURCE_DIR "/examples"), o);
+
+  const nlohmann::json matches = read_json_file((dir / "match" / "matches.json").string());
+  EXPECT_TRUE(matches.at("graded").get<bool>());
+  EXPECT_EQ(matches.at("bands").size(), 3u);
+  const ReadThreeMf fin = read_3mf((dir / "export" / "fin.3mf").string());
+  ASSERT_EQ(fin.parts.size(), 1u);
+  EXPECT_GE(fin.parts[0].second.size(), 2u);  // the bands (merged where one material) and the tab
+  int per_material = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir / "export"))
+    if (e.path().filename().string().rfind("fin_", 0) == 0 && e.path().extension() == ".stl") ++per_material;
+  EXPECT_GE(per_material, 2);
+  EXPECT_TRUE(
+      std::filesystem::exists(dir / "export" / "trial_set.3mf"));  // graded fin and reference: one job
+  EXPECT_TRUE(std::filesystem::exists(dir / "trials" / "sheet.html"));
+  const std::string report = read_text(dir / "report.html");
+  EXPECT_NE(report.find("the evolved bands"), std::string::npos);
+  EXPECT_NE(report.find("stiffness profile EI(s)"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace finforge
