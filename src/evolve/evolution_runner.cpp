@@ -27,6 +27,7 @@ constexpr const char* kCheckpointFormat = "finforge-evolution-checkpoint-1";
 struct Runs {
   std::vector<std::unique_ptr<Algorithm>> algorithms;
   std::vector<LockstepRun> lockstep;
+  std::vector<int> ids;  // each run's index in the experiment (a job-array task runs a subset)
 };
 
 // Objectives and the strategy only where an algorithm has them, so GA and hill-climber checkpoints
@@ -86,11 +87,13 @@ void append_history(std::ostream& out, const ExperimentDef& e, int run, int gene
   }
 }
 
-Runs make_runs(const ExperimentDef& e) {
+// Runs task, task + tasks, task + 2 tasks, ... of the experiment (all of them for one task).
+Runs make_runs(const ExperimentDef& e, int task, int tasks) {
   Runs runs;
-  for (int r = 0; r < e.runs; ++r) {
+  for (int r = task; r < e.runs; r += tasks) {
     runs.algorithms.push_back(make_algorithm(e, r));
     runs.lockstep.push_back({runs.algorithms.back().get(), {}});
+    runs.ids.push_back(r);
   }
   return runs;
 }
@@ -99,9 +102,9 @@ Runs make_runs(const ExperimentDef& e) {
 int resume_from(const fs::path& checkpoint_path, const fs::path& history_path, const ExperimentDef& e,
                 Runs& runs, long& evaluations) {
   const nlohmann::json cp = read_json_file(checkpoint_path.string());
-  validate_checkpoint(cp, e, checkpoint_path.string());
+  validate_checkpoint(cp, e, checkpoint_path.string(), runs.ids.size());
   evaluations = cp.at("evaluations").get<long>();
-  for (int r = 0; r < e.runs; ++r) {
+  for (std::size_t r = 0; r < runs.ids.size(); ++r) {
     runs.algorithms[r]->engine().set_state(cp.at("runs")[r].at("engine").get<std::string>());
     runs.lockstep[r].population = population_from_json(cp.at("runs")[r].at("population"));
   }
@@ -146,11 +149,11 @@ EvolutionResult collect_result(const ExperimentDef& e, const Runs& runs, long ev
   result.completed = true;
   result.evaluations = evaluations;
   result.simulations = simulations;
-  for (int r = 0; r < e.runs; ++r) {
-    const Population& p = runs.lockstep[r].population;
-    result.runs.push_back({r, derive_run_seed(e.seed, r), p.members[p.best_index()]});
-    if (r == 0 || better(result.runs[r].best.evaluation, result.best.best.evaluation))
-      result.best = result.runs[r];
+  for (std::size_t i = 0; i < runs.ids.size(); ++i) {
+    const Population& p = runs.lockstep[i].population;
+    result.runs.push_back({runs.ids[i], derive_run_seed(e.seed, runs.ids[i]), p.members[p.best_index()]});
+    if (i == 0 || better(result.runs[i].best.evaluation, result.best.best.evaluation))
+      result.best = result.runs[i];
   }
   return result;
 }
@@ -167,33 +170,26 @@ nlohmann::json cmaes_summary(const Population& p, const std::vector<GeneBounds>&
 
 void write_results(const ExperimentDef& e, const nlohmann::json& experiment_json,
                    const EvolutionResult& result, const Runs& runs, const ParetoLog* pareto,
-                   const fs::path& dir) {
+                   const fs::path& dir, const nlohmann::json& array) {
   nlohmann::json out = {{"experiment", experiment_json},
                         {"evaluations", result.evaluations},
                         {"runs", nlohmann::json::array()}};
   const std::vector<GeneBounds> bounds = FinProblem(e).bounds();
-  for (const auto& run : result.runs) {
+  if (!array.is_null()) out["array_task"] = array;
+  for (std::size_t i = 0; i < result.runs.size(); ++i) {
+    const RunBest& run = result.runs[i];
     out["runs"].push_back({{"run", run.run},
                            {"seed", run.seed},
                            {"best_fitness_cm_s", run.best.evaluation.fitness},
                            {"best_valid", run.best.evaluation.valid},
                            {"best_genes", genes_to_json(e, run.best.genes)}});
     if (e.algorithm == AlgorithmKind::kCmaes)
-      out["runs"].back()["cmaes"] = cmaes_summary(runs.lockstep[run.run].population, bounds);
+      out["runs"].back()["cmaes"] = cmaes_summary(runs.lockstep[i].population, bounds);
   }
   if (pareto != nullptr) pareto->finish(runs.lockstep, out);
-  const FinDesign best_design = apply_genes(e, result.best.best.genes);
-  out["best"] = {{"run", result.best.run},
-                 {"fitness_cm_s", result.best.best.evaluation.fitness},
-                 {"genes", genes_to_json(e, result.best.best.genes)},
-                 {"fin_stiffness_n_m", fin_stiffness(best_design.fin)},
-                 {"height_cm", best_design.fin.height_m * 100.0}};
+  out["best"] = best_entry(e, result.best.run, result.best.best);
   write_file_atomically((dir / "results.json").string(), out.dump(2) + "\n");
-  FinDesign described = best_design;
-  described.description = "Best fin of " +
-                          (e.description.empty() ? std::string("an evolution") : e.description) + " (run " +
-                          std::to_string(result.best.run) + ")";
-  write_design_file((dir / "best_design.json").string(), described);
+  write_best_design(e, result.best.run, result.best.best.genes, dir.string());
 }
 
 bool numbers(const nlohmann::json& list) {
@@ -218,7 +214,26 @@ void check_strategy(const nlohmann::json& pop, const ExperimentDef& e, const Cor
 
 }  // namespace
 
-void validate_checkpoint(const nlohmann::json& cp, const ExperimentDef& e, const std::string& source) {
+nlohmann::json best_entry(const ExperimentDef& e, int run, const Individual& best) {
+  const FinDesign d = apply_genes(e, best.genes);
+  return {{"run", run},
+          {"fitness_cm_s", best.evaluation.fitness},
+          {"genes", genes_to_json(e, best.genes)},
+          {"fin_stiffness_n_m", fin_stiffness(d.fin)},
+          {"height_cm", d.fin.height_m * 100.0}};
+}
+
+void write_best_design(const ExperimentDef& e, int run, const Genes& genes, const std::string& dir) {
+  FinDesign described = apply_genes(e, genes);
+  described.description = "Best fin of " +
+                          (e.description.empty() ? std::string("an evolution") : e.description) + " (run " +
+                          std::to_string(run) + ")";
+  write_design_file((fs::path(dir) / "best_design.json").string(), described);
+}
+
+void validate_checkpoint(const nlohmann::json& cp, const ExperimentDef& e, const std::string& source,
+                         std::size_t expected_runs) {
+  if (expected_runs == 0) expected_runs = static_cast<std::size_t>(e.runs);
   const auto corrupt = [&](const std::string& what) {
     return InputError(source + ": " + what + " (the checkpoint is corrupt: delete it to start again)");
   };
@@ -231,9 +246,9 @@ void validate_checkpoint(const nlohmann::json& cp, const ExperimentDef& e, const
     if (!cp.contains(key) || !cp[key].is_number_unsigned())
       throw corrupt(std::string(key) + " is not a count");
   const auto& runs = cp.value("runs", nlohmann::json());
-  if (!runs.is_array() || runs.size() != static_cast<std::size_t>(e.runs))
+  if (!runs.is_array() || runs.size() != expected_runs)
     throw corrupt("runs: " + std::to_string(runs.is_array() ? runs.size() : 0) + " entries (expected " +
-                  std::to_string(e.runs) + ")");
+                  std::to_string(expected_runs) + ")");
   if (e.algorithm == AlgorithmKind::kNsga2) {
     const auto& p = cp.value("pareto", nlohmann::json());
     if (!p.is_object() || !p.value("fronts_bytes", nlohmann::json()).is_number_unsigned() ||
@@ -293,8 +308,21 @@ EvolutionResult run_evolution(const ExperimentDef& e, const EvolutionOptions& op
                      "' holds an earlier evolution (expected a new folder, or --resume to carry it on)");
   const FinProblem problem(e);
   const std::vector<GeneBounds> bounds = problem.bounds();
-  BatchEvaluator evaluator(problem, options.threads);
-  Runs runs = make_runs(e);
+  BatchEvaluator evaluator = options.make_backend ? BatchEvaluator(problem, options.make_backend(e, problem))
+                                                  : BatchEvaluator(problem, options.threads);
+  if (options.array_tasks < 1 || options.array_task < 0 || options.array_task >= options.array_tasks ||
+      options.array_tasks > e.runs)
+    throw InputError("--array-task: " + std::to_string(options.array_task) + " of " +
+                     std::to_string(options.array_tasks) +
+                     " tasks is out of range (expected 0 .. tasks - 1, and " +
+                     "at most as many tasks as runs, " + std::to_string(e.runs) + ")");
+  if (options.array_tasks > 1 && multi_objective(e))
+    throw InputError("--array-tasks: nsga2 writes fronts over all runs (expected one task, or MPI)");
+  Runs runs = make_runs(e, options.array_task, options.array_tasks);
+  const nlohmann::json array =
+      options.array_tasks > 1
+          ? nlohmann::json{{"task", options.array_task}, {"tasks", options.array_tasks}, {"runs", runs.ids}}
+          : nlohmann::json();
   const int total_generations = runs.algorithms.front()->total_generations();
   int next_generation = 0;
   long evaluations = 0;
@@ -315,15 +343,15 @@ EvolutionResult run_evolution(const ExperimentDef& e, const EvolutionOptions& op
   std::ofstream history(history_path, std::ios::app | std::ios::binary);
   history << std::setprecision(17);
   EvolutionProgress progress;
-  progress.evaluations_total = planned_evaluations(e);
+  progress.evaluations_total = planned_evaluations(e) / e.runs * static_cast<long>(runs.ids.size());
   progress.generations_total = total_generations;
 
   for (int gen = next_generation; gen <= total_generations; ++gen) {
-    evaluations += static_cast<long>(step_generation(runs.lockstep, gen, bounds, evaluator,
-                                                     [&](int run, const std::vector<Individual>& evaluated) {
-                                                       append_history(history, e, run, gen, evaluated);
-                                                       if (pareto) pareto->add_evaluated(run, evaluated);
-                                                     }));
+    evaluations += static_cast<long>(step_generation(
+        runs.lockstep, gen, bounds, evaluator, [&](int run, const std::vector<Individual>& evaluated) {
+          append_history(history, e, runs.ids[run], gen, evaluated);
+          if (pareto) pareto->add_evaluated(run, evaluated);
+        }));
     history.flush();
     if (!history) throw std::runtime_error(history_path.string() + ": write failed");
     if (pareto) pareto->after_generation(gen, runs.lockstep);
@@ -340,7 +368,7 @@ EvolutionResult run_evolution(const ExperimentDef& e, const EvolutionOptions& op
 
   EvolutionResult result = collect_result(e, runs, evaluations, evaluator.simulations());
   result.wall_s = elapsed_s();
-  write_results(e, experiment_json, result, runs, pareto.get(), dir);
+  write_results(e, experiment_json, result, runs, pareto.get(), dir, array);
   write_evolution_figures(e, history_path.string(), options.out_dir);
   return result;
 }

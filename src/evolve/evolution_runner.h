@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "evolve/experiment.h"
+#include "optim/batch_evaluator.h"
 
 namespace finforge {
 
@@ -33,6 +34,13 @@ struct EvolutionOptions {
   std::function<void(const EvolutionProgress&)> on_generation;
   // Test hook: returning true after a generation's checkpoint stops the run there, as a kill would.
   std::function<bool(int generation)> stop_after;
+  // Where the simulations run: empty, on `threads` threads here; set, by the returned backend (the MPI
+  // ranks of src/cluster). The genome cache, checkpoints and outputs stay here either way.
+  std::function<ComputeBackend(const ExperimentDef&, const Problem&)> make_backend;
+  // A Slurm job-array task: runs array_task, array_task + array_tasks, ... of the experiment, each
+  // exactly as in the whole run; merge_array_runs() (run_merge.h) puts the tasks' folders together.
+  int array_task = 0;
+  int array_tasks = 1;
 };
 
 struct RunBest {
@@ -56,7 +64,11 @@ EvolutionResult run_evolution(const ExperimentDef& experiment, const EvolutionOp
 // experiment, a population of the right genes per run, a well-formed engine state. What --resume checks
 // before it touches anything.
 void validate_checkpoint(const nlohmann::json& checkpoint, const ExperimentDef& experiment,
-                         const std::string& source);
+                         const std::string& source, std::size_t expected_runs = 0);  // 0: all the runs
+
+// results.json's "best" and DIR/best_design.json for the best individual of run `run`.
+nlohmann::json best_entry(const ExperimentDef& experiment, int run, const Individual& best);
+void write_best_design(const ExperimentDef& experiment, int run, const Genes& genes, const std::string& dir);
 
 // Gene name -> value of an individual, in gene units.
 nlohmann::json genes_to_json(const ExperimentDef& experiment, const Genes& genes);

@@ -3,7 +3,14 @@
 namespace finforge {
 
 BatchEvaluator::BatchEvaluator(const Problem& problem, int threads, std::size_t cache_capacity)
-    : problem_(problem), pool_(threads), capacity_(cache_capacity) {}
+    : problem_(problem), pool_(threads), capacity_(cache_capacity) {
+  backend_ = [this](const std::vector<const Genes*>& genomes, std::vector<Evaluation>& results) {
+    pool_.parallel_for(genomes.size(), [&](std::size_t k) { results[k] = problem_.evaluate(*genomes[k]); });
+  };
+}
+
+BatchEvaluator::BatchEvaluator(const Problem& problem, ComputeBackend backend, std::size_t cache_capacity)
+    : problem_(problem), pool_(1), backend_(std::move(backend)), capacity_(cache_capacity) {}
 
 std::vector<Evaluation> BatchEvaluator::evaluate(const std::vector<Genes>& batch) {
   std::vector<Evaluation> out(batch.size());
@@ -27,7 +34,7 @@ std::vector<Evaluation> BatchEvaluator::evaluate(const std::vector<Genes>& batch
     slot[i] = it->second;
   }
   std::vector<Evaluation> results(pending.size());
-  pool_.parallel_for(pending.size(), [&](std::size_t k) { results[k] = problem_.evaluate(*pending[k]); });
+  backend_(pending, results);
   simulations_ += static_cast<long>(pending.size());
   for (std::size_t i = 0; i < batch.size(); ++i)
     if (slot[i] != SIZE_MAX) out[i] = results[slot[i]];

@@ -95,6 +95,7 @@ void stage_evolve(const PipelineDef& p, const PipelineOptions& o, const fs::path
   e.out_dir = (dir / "evolve").string();
   e.threads = resolve_thread_count(p.threads);
   e.resume = o.resume && fs::exists(dir / "evolve" / "checkpoint.json");
+  e.make_backend = o.make_backend;
   if (o.on_evolution_progress)
     e.on_generation = [&](const EvolutionProgress& g) {
       std::ostringstream s;

@@ -22,6 +22,7 @@
 #include "evolve/experiment.h"
 #include "export/fin_export.h"
 #include "materials/material_match.h"
+#include "optim/batch_evaluator.h"
 #include "trials/trial_plan.h"
 
 namespace finforge {
@@ -53,6 +54,7 @@ struct PipelineOptions {
   bool resume = false;  // skip the stages DIR/pipeline_state.json marks done; carry on a cut evolution
   std::function<void(const std::string& line)> on_progress;            // one line per stage start and end
   std::function<void(const std::string& line)> on_evolution_progress;  // per generation
+  std::function<ComputeBackend(const ExperimentDef&, const Problem&)> make_backend;  // see EvolutionOptions
 };
 
 struct PipelineResult {
