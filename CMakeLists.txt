@@ -8,6 +8,9 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 add_compile_options(-Wall -Wextra)
+# Same bytes on every machine that runs the same binary, and across builds: no fused multiply-add
+# contraction (GCC contracts by default in C++ wherever the target has FMA, -march=native say).
+add_compile_options(-ffp-contract=off)
 
 # CI's habit passes (README, "Checks"): warnings as errors, and the sanitizers.
 option(FINFORGE_WERROR "Treat compiler warnings as errors" OFF)
@@ -37,14 +40,19 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
+# Open MPI (README, "On a cluster"): optional at build time; without it finforge runs on one machine.
+find_package(MPI COMPONENTS CXX)
 
 # One folder per library, dependencies pointing down only (README, "Layout"):
-# core <- sim <- optim <- materials <- evolve, export, trials <- pipeline <- cli.
+# core <- sim <- optim <- materials <- evolve, export, trials <- cluster, pipeline <- cli.
 add_subdirectory(src/core)
 add_subdirectory(src/sim)
 add_subdirectory(src/optim)
 add_subdirectory(materials)
 add_subdirectory(src/evolve)
+if(MPI_CXX_FOUND)
+  add_subdirectory(src/cluster)
+endif()
 add_subdirectory(export)
 add_subdirectory(src/trials)
 add_subdirectory(src/pipeline)

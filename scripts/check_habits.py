@@ -21,8 +21,9 @@ LAYERS = {
     "evolve": {"core", "sim", "optim", "materials", "evolve"},
     "export": {"core", "sim", "optim", "materials", "export"},
     "trials": {"core", "sim", "optim", "materials", "trials"},
+    "cluster": {"core", "sim", "optim", "materials", "evolve", "cluster"},
     "pipeline": {"core", "sim", "optim", "materials", "evolve", "export", "trials", "pipeline"},
-    "cli": {"core", "sim", "optim", "materials", "evolve", "export", "trials", "pipeline", "cli"},
+    "cli": {"core", "sim", "optim", "materials", "evolve", "export", "trials", "cluster", "pipeline", "cli"},
 }
 SOURCE_DIRS = ["src", "materials", "export"]
 NOT_DEFINITIONS = ("namespace", "struct", "class", "enum", "union", "extern", "#", "}", "//", "template",

@@ -9,6 +9,7 @@ packages=(
   libeigen3-dev                     # small vector maths: hydrodynamic forces, CMA-ES's covariance
   libboost-dev                      # Boost.Math's normal quantile (CMA-ES's integer margin)
   libpagmo-dev                      # pagmo2: the reference CMA-ES the tests compare ours with
+  libopenmpi-dev openmpi-bin        # evolution over MPI on a cluster (mpirun), and its tests
   nlohmann-json3-dev                # design, experiment and result files
   libcli11-dev                      # the command line
   libcgal-dev                       # printable solids: booleans, manifold and orientation checks

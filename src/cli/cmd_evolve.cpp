@@ -7,10 +7,12 @@
 #include <optional>
 
 #include "cli/cli_common.h"
+#include "cli/cluster_link.h"
 #include "cli/commands.h"
 #include "core/error.h"
 #include "core/thread_pool.h"
 #include "evolve/evolution_runner.h"
+#include "evolve/run_merge.h"
 #include "sim/design_io.h"
 
 namespace finforge::cli {
@@ -20,6 +22,7 @@ struct EvolveArgs {
   std::string experiment_file, out_dir, design_file;
   std::optional<int> runs, generations, population, evaluations;
   int threads = 0;
+  int array_task = 0, array_tasks = 1;
   std::string seed;
   bool resume = false, quiet = false;
 };
@@ -39,6 +42,12 @@ void print_progress(const EvolutionProgress& p, bool terminal) {
                  p.generation, p.generations_total, p.evaluations_done, p.evaluations_total, rate, left,
                  p.best_fitness_cm_s);
   }
+}
+
+// "2 threads", or "3 MPI ranks" under mpirun.
+std::string where(int threads) {
+  return cluster_ranks() > 1 ? std::to_string(cluster_ranks()) + " MPI ranks"
+                             : std::to_string(threads) + " threads";
 }
 
 int run_evolve(const EvolveArgs& a) {
@@ -64,12 +73,15 @@ int run_evolve(const EvolveArgs& a) {
   options.out_dir = a.out_dir;
   options.threads = resolve_thread_count(a.threads);
   options.resume = a.resume;
+  options.make_backend = cluster_backend();
+  options.array_task = a.array_task;
+  options.array_tasks = a.array_tasks;
   const bool terminal = ::isatty(STDERR_FILENO) != 0;
   if (!a.quiet)
     options.on_generation = [terminal](const EvolutionProgress& p) { print_progress(p, terminal); };
   if (!a.quiet)
     std::cerr << "planned: " << planned_evaluations(e) << " evaluations (" << e.runs << " runs), on "
-              << options.threads << " threads\n";
+              << where(options.threads) << "\n";
   const EvolutionResult r = run_evolution(e, options);
   std::cout << "best: " << r.best.best.evaluation.fitness << " cm/s (run " << r.best.run << ") with";
   for (std::size_t i = 0; i < e.genes.size(); ++i)
@@ -78,7 +90,7 @@ int run_evolve(const EvolveArgs& a) {
   if (e.printable) std::cout << " (" << best.fin.material_code << ")";
   std::cout << "\n"
             << r.evaluations << " evaluations (" << r.simulations << " simulated) in " << r.wall_s << " s on "
-            << options.threads << " threads: " << r.simulations / std::max(1e-9, r.wall_s)
+            << where(options.threads) << ": " << r.simulations / std::max(1e-9, r.wall_s)
             << " simulations/s\n";
   std::cout << "wrote " << a.out_dir
             << "/{results.json,history.csv,best_design.json,convergence.svg,landscape_*.svg}\n";
@@ -90,7 +102,8 @@ int run_evolve(const EvolveArgs& a) {
 void register_evolve(CLI::App& app, int& status) {
   auto a = std::make_shared<EvolveArgs>();
   CLI::App* c = app.add_subcommand(
-      "evolve", "Evolve fins: the paper's hill climber or genetic algorithm, in parallel.");
+      "evolve",
+      "Evolve fins: the paper's hill climber or GA, CMA-ES or NSGA-II, in parallel (or under mpirun).");
   c->add_option("experiment", a->experiment_file, "experiment file (JSON), e.g. examples/quick.json")
       ->required();
   c->add_option("--out", a->out_dir, "output folder")->required();
@@ -105,7 +118,26 @@ void register_evolve(CLI::App& app, int& status) {
   c->add_option("--threads", a->threads, "worker threads [default: all cores]");
   c->add_flag("--resume", a->resume, "carry on from DIR/checkpoint.json");
   c->add_flag("--quiet", a->quiet, "no progress on stderr");
+  c->add_option("--array-task", a->array_task,
+                "job-array task I of --array-tasks: runs I, I + N, ... ($SLURM_ARRAY_TASK_ID) [default 0]");
+  c->add_option("--array-tasks", a->array_tasks, "job-array size N ($SLURM_ARRAY_TASK_COUNT) [default 1]");
   c->callback([a, &status] { status = guarded([&] { return run_evolve(*a); }); });
+}
+
+void register_merge(CLI::App& app, int& status) {
+  auto dirs = std::make_shared<std::vector<std::string>>();
+  auto out = std::make_shared<std::string>();
+  CLI::App* c = app.add_subcommand(
+      "merge", "Merge a job array's evolve folders into the folder one whole run writes (the same bytes).");
+  c->add_option("tasks", *dirs, "the tasks' --out folders")->required();
+  c->add_option("--out", *out, "output folder")->required();
+  c->callback([dirs, out, &status] {
+    status = guarded([&] {
+      merge_array_runs(*dirs, *out);
+      std::cout << "merged " << dirs->size() << " task folders into " << *out << "\n";
+      return 0;
+    });
+  });
 }
 
 }  // namespace finforge::cli

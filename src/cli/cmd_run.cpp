@@ -2,6 +2,7 @@
 #include <memory>
 
 #include "cli/cli_common.h"
+#include "cli/cluster_link.h"
 #include "cli/commands.h"
 #include "pipeline/pipeline.h"
 
@@ -19,6 +20,7 @@ int run_run(const RunArgs& a) {
   PipelineOptions options;
   options.out_dir = a.out_dir;
   options.resume = a.resume;
+  options.make_backend = cluster_backend();
   options.on_progress = [](const std::string& line) { std::cerr << line << std::endl; };
   if (!a.quiet) options.on_evolution_progress = [](const std::string& line) { std::cerr << line << '\n'; };
   const PipelineResult r = run_pipeline(pipeline, options);

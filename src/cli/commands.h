@@ -14,5 +14,9 @@ void register_materials(CLI::App& app, int& status);
 void register_export(CLI::App& app, int& status);
 void register_trials(CLI::App& app, int& status);
 void register_run(CLI::App& app, int& status);
+void register_merge(CLI::App& app, int& status);
+
+// Parses the command line and runs the command: main() without MPI's start and end.
+int run_command(int argc, char** argv);
 
 }  // namespace finforge::cli

@@ -2,9 +2,19 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 
+#include "cli/cluster_link.h"
 #include "cli/commands.h"
 
 int main(int argc, char** argv) {
+  // Under mpirun the worker ranks only simulate; rank 0 runs the command below.
+  if (const int worker_status = finforge::cli::start_cluster(argc, argv); worker_status >= 0)
+    return worker_status;
+  const int status = finforge::cli::run_command(argc, argv);
+  finforge::cli::stop_cluster();
+  return status;
+}
+
+int finforge::cli::run_command(int argc, char** argv) {
   CLI::App app{"finforge " FINFORGE_VERSION
                ": evolve flexible caudal fins for robotic fish in ODE, match them to printable materials,\n"
                "export printable meshes and plan test-tank trials."};
@@ -14,6 +24,7 @@ int main(int argc, char** argv) {
   finforge::cli::register_run(app, status);
   finforge::cli::register_simulate(app, status);
   finforge::cli::register_evolve(app, status);
+  finforge::cli::register_merge(app, status);
   finforge::cli::register_model(app, status);
   finforge::cli::register_sweep(app, status);
   finforge::cli::register_materials(app, status);
