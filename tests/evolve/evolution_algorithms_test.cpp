@@ -8,6 +8,7 @@
 #include "core/error.h"
 #include "core/json_reader.h"
 #include "evolve/evolution_runner.h"
+#include "evolve/run_merge.h"
 #include "support/test_files.h"
 
 namespace finforge {
@@ -210,6 +211,61 @@ TEST(Experiment, CmaesAndNsga2ExamplesParse) {
     EXPECT_EQ(e.algorithm, AlgorithmKind::kNsga2) << name;
     EXPECT_GE(e.objectives.size(), 2u) << name;
   }
+}
+
+}  // namespace
+}  // namespace finforge
+
+namespace finforge {
+namespace {
+
+ExperimentDef five_run_ga() {
+  ExperimentDef e;
+  e.algorithm = AlgorithmKind::kGenetic;
+  e.runs = 5;
+  e.seed = 3;
+  e.population = 8;
+  e.generations = 3;
+  e.genes = {{"youngs_modulus_gpa", 0.0, 5.0, 0.1}};
+  e.design.fin.thickness_m = 0.0003;
+  e.design.simulation.duration_s = 2.0;
+  return e;
+}
+
+TEST(JobArray, TasksMergedWriteTheBytesOfOneWholeRun) {
+  const auto dir = scratch_dir("job_array");
+  EvolutionOptions whole;
+  whole.out_dir = (dir / "whole").string();
+  run_evolution(five_run_ga(), whole);
+  std::vector<std::string> tasks;
+  for (const int task : {2, 0, 1}) {  // any order
+    EvolutionOptions o;
+    o.out_dir = (dir / ("task" + std::to_string(task))).string();
+    o.array_task = task;
+    o.array_tasks = 3;
+    run_evolution(five_run_ga(), o);
+    tasks.push_back(o.out_dir);
+  }
+  const nlohmann::json partial = read_json_file((dir / "task1" / "results.json").string());
+  EXPECT_EQ(partial.at("array_task").at("runs"), (std::vector<int>{1, 4}));
+  merge_array_runs(tasks, (dir / "merged").string());
+  for (const char* file : {"results.json", "history.csv", "best_design.json", "convergence.svg"})
+    EXPECT_EQ(read_text(dir / "merged" / file), read_text(dir / "whole" / file)) << file;
+  // A missing task and a repeated one are refused, naming the run.
+  try {
+    merge_array_runs({tasks[0], tasks[1]}, (dir / "short").string());
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("run 1 of 5 is in none of the folders"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(merge_array_runs({tasks[0], tasks[0], tasks[1], tasks[2]}, (dir / "twice").string()),
+               InputError);
+  EvolutionOptions bad;
+  bad.out_dir = (dir / "bad").string();
+  bad.array_task = 3;
+  bad.array_tasks = 3;
+  EXPECT_THROW(run_evolution(five_run_ga(), bad), InputError);
 }
 
 }  // namespace
