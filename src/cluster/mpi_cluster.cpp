@@ -50,7 +50,11 @@ void deal(const Problem& problem, int size, const std::vector<const Genes*>& gen
   std::vector<long>& counts = rank_counts();
   counts.assign(static_cast<std::size_t>(size), 0);
   std::size_t next = 0, done = 0;
-  for (int w = 1; w < size && next < genomes.size(); ++w, ++next) send_work(w, next, *genomes[next]);
+  // Two genomes in flight per worker: the next one waits in its mailbox while it simulates, so a worker
+  // never idles while rank 0 is busy simulating one of its own.
+  constexpr int kInFlight = 2;
+  for (int round = 0; round < kInFlight; ++round)
+    for (int w = 1; w < size && next < genomes.size(); ++w, ++next) send_work(w, next, *genomes[next]);
   while (done < genomes.size()) {
     int arrived = 0;
     MPI_Status status;
