@@ -1,9 +1,9 @@
 // Evolution on a cluster over MPI (Open MPI): `mpirun -np K finforge evolve ...` (or `run`). Rank 0 runs
 // the command as on one machine (the optimiser, the genome cache, the checkpoints, every output); each
 // batch of distinct genomes is dealt to the ranks dynamically, rank 0 included: a rank that finishes is
-// given the next genome (two are kept in flight per worker), so fast and slow designs balance. Genomes and results travel as raw doubles
-// with their batch index. A result depends only on its genome, so the outputs are the same bytes for any
-// number of ranks and threads (given the same binary on every node).
+// given the next genome (two are kept in flight per worker), so fast and slow designs balance. Genomes
+// and results travel as raw doubles with their batch index. A result depends only on its genome, so the
+// outputs are the same bytes for any number of ranks and threads (the same binary on every node).
 //
 // Messages (MPI_COMM_WORLD): rank 0 -> worker: kProblem (the experiment as JSON text), kWork (index,
 // genes), kStop; worker -> rank 0: kResult (index, valid, fitness, objective count, objectives).
