@@ -1,6 +1,8 @@
 #include "export/fin_export.h"
 
 #include <algorithm>
+#include <array>
+#include <cmath>
 #include <map>
 #include <set>
 #include <sstream>
@@ -54,6 +56,13 @@ std::string describe(const std::string& name, const std::string& material, const
     << " mm^3, " << (b[3] - b[0]) * 1e3 << " x " << (b[4] - b[1]) * 1e3 << " x " << (b[5] - b[2]) * 1e3
     << " mm, " << mesh.triangles.size() << " triangles";
   return s.str();
+}
+
+// A graded fin's display colours tell its bands apart by stiffness: log modulus from 0.1 MPa (pale
+// yellow) to 3 GPa (dark blue), so a slicer or GrabCAD Print shows the gradient at a glance.
+std::array<double, 3> stiffness_colour(const Material& m) {
+  const double t = std::clamp((std::log10(m.nominal_modulus_pa()) - 5.0) / (std::log10(3e9) - 5.0), 0.0, 1.0);
+  return {0.99 - 0.90 * t, 0.93 - 0.70 * t, 0.60 - 0.10 * t};
 }
 
 // Applies the --force rule: violations are errors, or warnings when forced.
@@ -311,7 +320,7 @@ ExportSummary export_3mf(const std::vector<FinDesign>& designs, const ExportOpti
       const GradedSolids g = build_graded_solids(sd.fin, o.tab);
       for (std::size_t b = 0; b < g.bands.size(); ++b) {
         const Material& m = db.at(g.bands[b].material_code);
-        use(m);
+        if (used.insert(m.code).second) job.materials.push_back({m.code, stiffness_colour(m)});
         job.bodies.push_back({name + " band" + std::to_string(b + 1),
                               translated(g.bands[b].mesh, dx, slots[i].y_m, 0.0), m.code, name});
       }

@@ -55,6 +55,16 @@ TEST(Mpi, AnyNumberOfRanksWritesTheBytesOfTheThreadedRun) {
   }
 }
 
+TEST(Mpi, RunUnderMpirunWritesTheBytesOfRunOnOneMachine) {
+  const auto dir = scratch_dir("mpi_run");
+  ASSERT_EQ(run_shell(kBinary + " run --out " + (dir / "one").string()).status, 0);
+  const auto r = run_shell(mpirun(2) + kBinary + " run --out " + (dir / "two").string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  for (const char* file :
+       {"evolve/results.json", "evolve/history.csv", "match/matches.json", "trials/plan.json"})
+    EXPECT_EQ(read_text(dir / "two" / file), read_text(dir / "one" / file)) << file;
+}
+
 // The process id of rank `rank` of a running mpirun job of finforge (from /proc), or 0.
 pid_t rank_pid(int rank) {
   const std::string wanted = "OMPI_COMM_WORLD_RANK=" + std::to_string(rank);

@@ -23,6 +23,15 @@ std::size_t gene(const ExperimentDef& e, const std::string& name) {
   throw std::logic_error("no gene " + name);
 }
 
+TEST(GradedGenome, ThePaperScaleExampleIsTheSameGenomeAtThePapersProtocol) {
+  const ExperimentDef paper =
+      read_experiment_file(FINFORGE_SOURCE_DIR "/examples/shaped_graded_ga_paper.json");
+  EXPECT_EQ(paper.runs, 30);
+  EXPECT_EQ(paper.population, 125);
+  EXPECT_EQ(paper.generations, 100);
+  EXPECT_EQ(paper.genes.size(), graded_example().genes.size());
+}
+
 TEST(GradedGenome, EveryBandMaterialPrintsWithTheResinPair) {
   const ExperimentDef e = graded_example();
   ASSERT_GT(e.band_materials.size(), 5u);

@@ -79,8 +79,9 @@ TEST(GradedExport, The3mfIsOnePartOfABodyPerBandAndTheTab) {
     materials.push_back(o.material_name);
   }
   EXPECT_EQ(materials, (std::vector<std::string>{"FLX9895-DM", "FLX9885-DM", "FLX9870-DM", "RGD835"}));
-  // Display colours by stiffness: the database's colours differ between the bands.
-  EXPECT_NE(read.objects[0].display_rgba, read.objects[2].display_rgba);
+  // Display colours by stiffness: the stiff root band (16.9 MPa) darker than the soft tip band (5.3 MPa).
+  EXPECT_LT(read.objects[0].display_rgba[0], read.objects[2].display_rgba[0]);
+  EXPECT_LT(read.objects[0].display_rgba[1], read.objects[2].display_rgba[1]);
   EXPECT_NE(read.metadata.at("Description").find("span_profile"), std::string::npos);
 }
 
