@@ -9,6 +9,7 @@
 
 #include "core/json_reader.h"
 #include "evolve/experiment_algorithms.h"
+#include "evolve/field_errors.h"
 #include "evolve/graded_genome.h"
 #include "materials/material_database.h"
 #include "sim/design_io.h"
@@ -17,15 +18,8 @@
 namespace finforge {
 namespace {
 
-[[noreturn]] void reject(const std::string& field, const std::string& value, const std::string& expected) {
-  throw InputError(field + ": " + value + " is out of range (expected " + expected + ")");
-}
-
-std::string str(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
+using field_errors::reject;
+using field_errors::str;
 
 // The printable materials named (all of them if none), softest first, with what the fin needs.
 std::vector<PrintableChoice> printable_choices(const std::vector<std::string>& codes,

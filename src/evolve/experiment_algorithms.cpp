@@ -4,23 +4,16 @@
 #include <cmath>
 #include <limits>
 #include <memory>
-#include <sstream>
 
+#include "evolve/field_errors.h"
 #include "optim/cmaes.h"
 #include "optim/nsga2.h"
 
 namespace finforge {
 namespace {
 
-[[noreturn]] void reject(const std::string& field, const std::string& value, const std::string& expected) {
-  throw InputError(field + ": " + value + " is out of range (expected " + expected + ")");
-}
-
-std::string str(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
+using field_errors::reject;
+using field_errors::str;
 
 // Keys that only one algorithm reads are refused for the others, so a typo'd algorithm is caught.
 void only_for(JsonObjectReader& r, const ExperimentDef& e, AlgorithmKind kind,

@@ -4,14 +4,16 @@
 #include <cmath>
 #include <regex>
 #include <set>
-#include <sstream>
 
 #include "core/error.h"
+#include "evolve/field_errors.h"
 #include "materials/material_database.h"
 #include "sim/fin_shape.h"
 
 namespace finforge {
 namespace {
+
+using field_errors::str;
 
 const std::regex& graded_pattern() {
   static const std::regex pattern("span_([0-7])_cm|tip_thickness_mm|band_([0-7])_material|band_([0-6])_end");
@@ -36,12 +38,6 @@ int contiguous_count(const ExperimentDef& e, const std::string& prefix, const st
     throw InputError("genes: " + prefix + "k" + suffix + " indices must run 0 .. " +
                      std::to_string(count - 1) + " without a gap (expected contiguous genes)");
   return count;
-}
-
-std::string str(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
 }
 
 }  // namespace

@@ -18,6 +18,12 @@ namespace {
   throw InputError(msg.str());
 }
 
+// Two bands of the same material (the properties the physics reads; the code is only a name).
+bool same_material(const FinBand& a, const FinBand& b) {
+  return a.youngs_modulus_pa == b.youngs_modulus_pa && a.density_kg_m3 == b.density_kg_m3 &&
+         a.poisson_ratio == b.poisson_ratio && a.loss_factor == b.loss_factor;
+}
+
 // Every chord fraction where d, h or the material may change slope or value, within [a, b].
 std::vector<double> breakpoints(const FinDef& fin, double a, double b) {
   std::vector<double> out = {a, b};
@@ -27,10 +33,8 @@ std::vector<double> breakpoints(const FinDef& fin, double a, double b) {
   // integrates exactly as its one-band equivalent.
   for (std::size_t i = 0; i + 1 < fin.bands.size(); ++i) {
     const FinBand &here = fin.bands[i], &next = fin.bands[i + 1];
-    const bool same = here.youngs_modulus_pa == next.youngs_modulus_pa &&
-                      here.density_kg_m3 == next.density_kg_m3 && here.poisson_ratio == next.poisson_ratio &&
-                      here.loss_factor == next.loss_factor;
-    if (!same && here.end_fraction > a && here.end_fraction < b) out.push_back(here.end_fraction);
+    if (!same_material(here, next) && here.end_fraction > a && here.end_fraction < b)
+      out.push_back(here.end_fraction);
   }
   std::sort(out.begin(), out.end());
   return out;
@@ -128,9 +132,7 @@ bool is_uniform(const FinDef& fin) {
   if (fin.tip_thickness_m > 0.0 && fin.tip_thickness_m != fin.thickness_m) return false;
   for (const auto& b : fin.bands) {
     const FinBand& first = fin.bands.front();
-    if (b.youngs_modulus_pa != first.youngs_modulus_pa || b.density_kg_m3 != first.density_kg_m3 ||
-        b.poisson_ratio != first.poisson_ratio || b.loss_factor != first.loss_factor)
-      return false;
+    if (!same_material(b, first)) return false;
   }
   return true;
 }
