@@ -42,9 +42,26 @@ find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 # Open MPI (README, "On a cluster"): optional at build time; without it finforge runs on one machine.
 find_package(MPI COMPONENTS CXX)
+# Python (README, "From Python"): Debian's own interpreter, whose python3-* packages (numpy, pytest,
+# nbconvert) the module and its tests use; not a python3 that happens to come first on PATH. Left out of
+# the sanitizer builds: an instrumented module cannot load into an uninstrumented interpreter.
+option(FINFORGE_PYTHON "Build the Python module (needs pybind11-dev, python3-dev)" ON)
+if(FINFORGE_PYTHON AND NOT FINFORGE_SANITIZE)
+  if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python 3.9 COMPONENTS Interpreter Development.Module)
+  if(Python_FOUND)
+    find_package(pybind11 CONFIG)
+  endif()
+endif()
+if(pybind11_FOUND)
+  # The static libraries go into the module too.
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
 
 # One folder per library, dependencies pointing down only (README, "Layout"):
-# core <- sim <- optim <- materials <- evolve, export, trials <- cluster, pipeline <- cli.
+# core <- sim <- optim <- materials <- evolve, export, trials <- cluster, pipeline <- cli, python.
 add_subdirectory(src/core)
 add_subdirectory(src/sim)
 add_subdirectory(src/optim)
@@ -57,6 +74,9 @@ add_subdirectory(export)
 add_subdirectory(src/trials)
 add_subdirectory(src/pipeline)
 add_subdirectory(src/cli)
+if(pybind11_FOUND)
+  add_subdirectory(src/python)
+endif()
 
 if(BUILD_TESTING)
   add_subdirectory(tests)

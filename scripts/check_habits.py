@@ -24,6 +24,7 @@ LAYERS = {
     "cluster": {"core", "sim", "optim", "materials", "evolve", "cluster"},
     "pipeline": {"core", "sim", "optim", "materials", "evolve", "export", "trials", "pipeline"},
     "cli": {"core", "sim", "optim", "materials", "evolve", "export", "trials", "cluster", "pipeline", "cli"},
+    "python": {"core", "sim", "optim", "materials", "evolve", "export", "trials", "pipeline", "python"},
 }
 SOURCE_DIRS = ["src", "materials", "export"]
 NOT_DEFINITIONS = ("namespace", "struct", "class", "enum", "union", "extern", "#", "}", "//", "template",

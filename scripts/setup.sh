@@ -18,6 +18,10 @@ packages=(
   prusa-slicer                      # a real slicer that the tests run on the exported files
   chromium                          # a real browser that the tests load report.html in
   libgtest-dev                      # the test suite
+  pybind11-dev python3-dev          # the Python module (src/python), for Debian's /usr/bin/python3
+  python3-numpy python3-matplotlib  # the module's arrays; the notebooks' figures
+  python3-pytest                    # the module's tests (run by ctest)
+  jupyter-nbconvert python3-nbformat python3-ipykernel  # the tests execute the example notebooks
   clang-format                      # CI: the formatting check (.clang-format)
 )
 

@@ -1,0 +1,149 @@
+// finforge.trials: test-tank trial plans, their size, and the analysis of a filled sheet.
+#include <pybind11/stl.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "core/error.h"
+#include "core/json_reader.h"
+#include "python/bindings.h"
+#include "python/json_convert.h"
+#include "sim/design_io.h"
+#include "trials/trial_analysis.h"
+#include "trials/trial_plan.h"
+#include "trials/trial_statistics.h"
+
+namespace py = pybind11;
+namespace fs = std::filesystem;
+
+namespace finforge::python {
+namespace {
+
+// The plan reads design files, and plan.json names them: a Design or dict given here is first written
+// to OUT/designs/<name>.json (<name>: the dict key, or fin<k>).
+std::vector<std::string> design_files(const py::object& designs, const std::string& out) {
+  std::vector<std::pair<std::string, py::object>> named;
+  if (py::isinstance<py::dict>(designs)) {
+    for (const auto& [k, v] : designs.cast<py::dict>())
+      named.emplace_back(py::str(k).cast<std::string>(), py::reinterpret_borrow<py::object>(v));
+  } else {
+    int k = 1;
+    for (const auto& v : designs)
+      named.emplace_back("fin" + std::to_string(k++), py::reinterpret_borrow<py::object>(v));
+  }
+  std::vector<std::string> files;
+  for (const auto& [name, d] : named) {
+    if (py::isinstance<py::str>(d) || py::hasattr(d, "__fspath__")) {
+      files.push_back(to_path(d, "designs[" + name + "]"));
+      continue;
+    }
+    const FinDesign design = to_design(d, "designs[" + name + "]");
+    fs::create_directories(fs::path(out) / "designs");
+    files.push_back((fs::path(out) / "designs" / (name + ".json")).string());
+    write_design_file(files.back(), design);
+  }
+  return files;
+}
+
+py::dict plan(const py::object& designs, const py::object& out_object, const TrialPlanDef& def) {
+  const std::string out = to_path(out_object, "out");
+  validate(def);
+  const std::vector<std::string> files = design_files(designs, out);
+  TrialPlan p;
+  without_gil([&] {
+    p = make_trial_plan(files, def, default_material_database());
+    write_trial_plan(p, out);
+  });
+  py::dict d = from_json(plan_to_json(p));
+  d["warnings"] = p.warnings;
+  return d;
+}
+
+py::dict power(double difference_cm_s, double sd_cm_s) {
+  if (!(difference_cm_s > 0) || difference_cm_s > 1000.0)
+    throw InputError("difference_cm_s: " + std::to_string(difference_cm_s) +
+                     " is out of range (expected 0 .. 1000 cm/s)");
+  if (!(sd_cm_s > 0) || sd_cm_s > 1000.0)
+    throw InputError("sd_cm_s: " + std::to_string(sd_cm_s) + " is out of range (expected 0 .. 1000 cm/s)");
+  const int n = replicates_for_power(difference_cm_s, sd_cm_s);
+  py::dict d;
+  d["replicates_per_fin"] = n;
+  d["power"] = two_sample_power(difference_cm_s, sd_cm_s, n);
+  d["test"] = "two-sided two-sample t test, alpha 0.05, power 0.8 wanted";
+  return d;
+}
+
+py::dict analyze(const py::object& plan_object, const py::object& sheet_object, const py::object& out_object,
+                 const AnalysisOptions& options) {
+  const std::string plan_file = to_path(plan_object, "plan"), sheet_file = to_path(sheet_object, "sheet");
+  const TrialPlan p = plan_from_json(read_json_file(plan_file), plan_file);
+  std::ifstream in(sheet_file, std::ios::binary);
+  if (!in) throw InputError(sheet_file + ": cannot be read (expected the filled plan.csv)");
+  std::ostringstream text;
+  text << in.rdbuf();
+  const std::vector<MeasuredTrial> trials = read_filled_sheet(text.str(), sheet_file, p);
+  const std::string out = out_object.is_none() ? (fs::path(plan_file).parent_path() / "analysis").string()
+                                               : to_path(out_object, "out");
+  TrialAnalysis a;
+  without_gil([&] {
+    a = analyze_trials(p, trials, options);
+    write_trial_analysis(a, out);
+  });
+  py::dict d = from_json(analysis_to_json(a));
+  d["out"] = out;
+  return d;
+}
+
+}  // namespace
+
+void bind_trials(py::module_& parent) {
+  py::module_ m =
+      parent.def_submodule("trials", "Test-tank trials: plan them, size them, analyse the results.");
+  m.def(
+      "plan",
+      [](const py::object& designs, const py::object& out, int replicates, std::uint64_t seed,
+         double distance_m, double settle_s, double sd_cm_s, int threads) {
+        TrialPlanDef def;
+        def.replicates = replicates;
+        def.seed = seed;
+        def.distance_m = distance_m;
+        def.settle_s = settle_s;
+        def.assumed_sd_m_s = sd_cm_s / 100.0;
+        def.threads = threads;
+        return plan(designs, out, def);
+      },
+      py::arg("designs"), py::kw_only(), py::arg("out"), py::arg("replicates") = 5, py::arg("seed") = 1,
+      py::arg("distance_m") = 1.0, py::arg("settle_s") = 20.0, py::arg("sd_cm_s") = 0.3,
+      py::arg("threads") = 0,
+      R"(A randomised complete block trial plan (the CLI's `finforge trials plan`), written to `out`.
+
+designs: a list of design files or Designs (bound to materials), or a dict name -> design.
+replicates: trials per fin (blocks, 1 .. 100; the paper: 5); seed: the order within blocks;
+distance_m: the timed distance; settle_s: swimming before timing; sd_cm_s: the assumed trial-to-trial
+sd for the power check. Returns plan.json's contents as a dict (fins with predicted speeds, trials),
+plus warnings.)");
+  m.def("power", &power, py::arg("difference_cm_s"), py::arg("sd_cm_s") = 0.3,
+        "Trials per fin to detect a speed difference (cm/s) at sd (cm/s): a two-sided two-sample t test, "
+        "alpha 0.05, power 0.8. Returns a dict: replicates_per_fin, power, test.");
+  m.def(
+      "analyze",
+      [](const py::object& plan, const py::object& sheet, const py::object& out, bool calibrate,
+         bool fit_thrust, int threads) {
+        AnalysisOptions o;
+        o.calibrate = calibrate;
+        o.fit_thrust = fit_thrust;
+        o.threads = threads;
+        return analyze(plan, sheet, out, o);
+      },
+      py::arg("plan"), py::arg("sheet"), py::kw_only(), py::arg("out") = py::none(),
+      py::arg("calibrate") = true, py::arg("fit_thrust") = false, py::arg("threads") = 0,
+      R"(Analyse a filled sheet against its plan (the CLI's `finforge trials analyze`).
+
+plan: plan.json; sheet: the filled plan.csv; out: default analysis/ beside the plan.
+calibrate: fit the body's surge drag to the measured speeds; fit_thrust: also a fin force scale.
+Returns analysis.json's contents as a dict (per-fin mean, sd, ci95 in cm/s, predictions, Spearman,
+the calibration), plus out.)");
+}
+
+}  // namespace finforge::python
