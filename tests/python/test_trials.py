@@ -1,0 +1,65 @@
+"""finforge.trials: plans, power and analysis as the command line makes them."""
+import csv
+import json
+import random
+
+import pytest
+
+import finforge
+from conftest import EXAMPLES, cli
+
+SIX = sorted((EXAMPLES / "trials" / "paper_six_fins").glob("*_*.json"))
+
+
+def fill(plan_dir, factor, seed):
+    """A filled sheet: every trial timed at `factor` x the prediction, with 5 % seeded noise."""
+    rows = list(csv.DictReader(open(plan_dir / "plan.csv")))
+    rng = random.Random(seed)
+    for r in rows:
+        speed = factor * float(r["predicted_speed_cm_s"]) / 100 * (1 + 0.05 * rng.gauss(0, 1))
+        r["measured_distance_m"] = "1"
+        r["measured_time_s"] = f"{1 / speed:.3f}"
+    with open(plan_dir / "filled.csv", "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
+        w.writeheader()
+        w.writerows(rows)
+    return plan_dir / "filled.csv"
+
+
+def test_plan_writes_the_cli_files(scratch):
+    cli("trials", "plan", *SIX, "--out", scratch / "cli", "--seed", "3")
+    p = finforge.trials.plan(SIX, out=scratch / "py", seed=3)
+    for name in ("plan.csv", "sheet.html"):
+        assert (scratch / "py" / name).read_bytes() == (scratch / "cli" / name).read_bytes()
+    written = json.loads((scratch / "py" / "plan.json").read_text())
+    assert p["trials"] == written["trials"]
+    assert [f["predicted_speed_cm_s"] for f in p["fins"]] == [f["predicted_speed_cm_s"] for f in written["fins"]]
+    assert len(p["trials"]) == 30 and len(p["fins"]) == 6
+
+
+def test_plan_takes_design_objects_and_names_them(scratch):
+    designs = {"soft": finforge.Design.from_file(SIX[0]), "stiff": finforge.Design.from_file(SIX[-1])}
+    p = finforge.trials.plan(designs, out=scratch / "t", replicates=3)
+    assert [f["fin"] for f in p["fins"]] == ["soft", "stiff"]
+    assert (scratch / "t" / "designs" / "soft.json").exists() and len(p["trials"]) == 6
+
+
+def test_power_equals_the_cli():
+    out = cli("trials", "power", "--difference", "0.5cm/s", "--sd", "0.3cm/s").stdout
+    r = finforge.trials.power(0.5, sd_cm_s=0.3)
+    assert out.startswith(f"{r['replicates_per_fin']} trials per fin") and r["power"] >= 0.8
+
+
+def test_analyze_equals_the_cli_and_calibrates(scratch):
+    finforge.trials.plan(SIX, out=scratch / "plan")
+    sheet = fill(scratch / "plan", 1.8, seed=5)
+    cli("trials", "analyze", scratch / "plan" / "plan.json", sheet, "--out", scratch / "cli")
+    a = finforge.trials.analyze(scratch / "plan" / "plan.json", sheet, out=scratch / "py")
+    assert (scratch / "py" / "analysis.json").read_bytes() == (scratch / "cli" / "analysis.json").read_bytes()
+    assert (scratch / "py" / "calibrated.json").read_bytes() == (scratch / "cli" / "calibrated.json").read_bytes()
+    assert a["out"] == str(scratch / "py")
+    # 1.8 x the predictions: the measured/predicted ratio says so, and the drag comes down to meet it.
+    assert a["measured_over_predicted"] == pytest.approx(1.8, rel=0.05)
+    cal = finforge.Design.from_file(scratch / "py" / "calibrated.json")
+    assert cal.to_dict()["body"]["surge_drag_coefficient"] < finforge.Design().to_dict()["body"][
+        "surge_drag_coefficient"]
