@@ -48,5 +48,26 @@ TEST(Readme, EveryCommandShownRunsAndSucceeds) {
   }
 }
 
+// The "From Python" section's commands, against the module built beside the binary (absent from the
+// sanitizer builds, which skip this).
+TEST(Readme, EveryPythonCommandShownRunsAndSucceeds) {
+  const std::filesystem::path module_dir = std::filesystem::path(FINFORGE_BINARY).parent_path() / "python";
+  if (!std::filesystem::exists(module_dir / "finforge")) GTEST_SKIP() << "no Python module in this build";
+  const auto commands = readme_commands("PYTHONPATH=$PWD/build/python /usr/bin/python3 ");
+  ASSERT_GE(commands.size(), 3u);
+  const auto root = scratch_dir("readme_python");
+  std::filesystem::create_directories(root / "build");
+  std::filesystem::create_directories(root / "out");
+  std::filesystem::create_symlink(FINFORGE_BINARY, root / "build" / "finforge");
+  std::filesystem::create_directory_symlink(module_dir, root / "build" / "python");
+  std::filesystem::create_directory_symlink(FINFORGE_SOURCE_DIR "/examples", root / "examples");
+  for (const auto& command : commands) {
+    const std::string shell = "cd " + root.string() + " && " + command + " > /dev/null 2> out/last_error.txt";
+    const int raw = std::system(shell.c_str());
+    EXPECT_TRUE(WIFEXITED(raw) && WEXITSTATUS(raw) == 0) << command << "\n"
+                                                         << read_text(root / "out" / "last_error.txt");
+  }
+}
+
 }  // namespace
 }  // namespace finforge
