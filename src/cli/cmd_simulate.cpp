@@ -3,10 +3,13 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <numbers>
+#include <optional>
 
 #include "cli/cli_common.h"
 #include "cli/commands.h"
 #include "core/json_reader.h"
+#include "core/thread_pool.h"
+#include "materials/speed_interval.h"
 #include "sim/simulation.h"
 #include "sim/simulation_report.h"
 #include "sim/trajectory.h"
@@ -34,10 +37,21 @@ int run_simulate(const SimulateArgs& args) {
   }
   const SimulationResult r = simulate(model, options);
   if (writer) write_file_atomically(args.trajectory_file, writer->text());
+  // A calibrated design's prediction comes with its interval (materials/speed_interval.h).
+  std::optional<SpeedInterval> interval;
+  if (design.calibration) {
+    ThreadPool pool(resolve_thread_count(0));
+    interval = predict_speed_interval(default_material_database(), design, pool);
+  }
   if (args.json) {
-    std::cout << result_to_json(r).dump(2) << '\n';
+    nlohmann::json j = result_to_json(r);
+    if (interval) j["steady_speed_95_cm_s"] = speed_interval_to_json(*interval);
+    std::cout << j.dump(2) << '\n';
   } else {
     std::cout << result_summary(design, r);
+    if (interval)
+      std::cout << "steady speed, 95 % interval (calibration, modulus range, thickness error): "
+                << std::setprecision(4) << interval->low_cm_s << " .. " << interval->high_cm_s << " cm/s\n";
   }
   return r.valid ? 0 : 3;
 }

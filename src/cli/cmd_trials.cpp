@@ -21,7 +21,8 @@ struct TrialsArgs {
   std::string replicates = "5", seed = "1", distance = "1m", settle = "20s", sd = "0.3cm/s", out = "trials";
   std::string difference;  // power
   std::string plan_file, sheet_file, analysis_out;
-  bool no_calibration = false, fit_thrust = false;
+  bool no_calibration = false, fit_thrust = false, open = false;
+  std::string coefficients = "drag";
   int threads = 0;
 };
 
@@ -35,20 +36,24 @@ int run_plan(const TrialsArgs& a) {
   def.settle_s = parse_quantity(a.settle, Dimension::kTime, "--settle");
   def.assumed_sd_m_s = parse_quantity(a.sd, Dimension::kSpeed, "--sd");
   def.threads = a.threads;
+  def.blind = !a.open;
   const TrialPlan plan = make_trial_plan(a.design_files, def, default_material_database());
   write_trial_plan(plan, a.out);
   for (const auto& w : plan.warnings) std::cerr << "warning: " << w << '\n';
-  std::cout << std::left << std::setw(24) << "fin" << std::setw(14) << "material"
+  std::cout << std::left << (def.blind ? "code " : "") << std::setw(24) << "fin" << std::setw(14)
+            << "material"
             << "predicted cm/s (range)   expected s\n";
   for (const auto& f : plan.fins) {
     std::ostringstream range;
     range << std::fixed << std::setprecision(2) << f.predicted_cm_s << " (" << f.predicted_min_cm_s << " .. "
           << f.predicted_max_cm_s << ")";
+    if (def.blind) std::cout << std::setw(5) << f.code;
     std::cout << std::setw(24) << f.id << std::setw(14) << f.design.fin.material_code << std::setw(25)
               << range.str() << std::setprecision(3) << f.expected_time_s << '\n';
   }
   std::cout << plan.trials.size() << " trials in " << def.replicates << " randomised blocks; wrote " << a.out
-            << "/{plan.json,plan.csv,sheet.html}\n";
+            << (def.blind ? "/{plan.json,plan.csv,sheet.html,key.html} (blind: the sheet shows codes only)\n"
+                          : "/{plan.json,plan.csv,sheet.html}\n");
   return 0;
 }
 
@@ -76,6 +81,22 @@ int run_power(const TrialsArgs& a) {
   return 0;
 }
 
+void print_uncertainty(const Calibration& c) {
+  for (const auto& k : c.coefficients)
+    std::cout << "  " << k.key << " = " << std::setprecision(4) << k.after << ", 95 % interval " << k.ci95_low
+              << " .. " << k.ci95_high << " (log sd " << k.log_sd << ")\n";
+  if (c.coefficients.size() == 2) std::cout << "  correlation of the two: " << c.correlation << '\n';
+  for (const auto& m : c.candidates)
+    if (c.selection == "AICc") {
+      std::cout << "  AICc of";
+      for (const auto& k : m.keys) std::cout << ' ' << k;
+      std::cout << ": " << m.aicc << '\n';
+    }
+  std::cout << "  model gap " << 100 * c.model_gap_fraction << " % of a fin's speed; " << c.residual_dof
+            << " residual dof\n";
+  for (const auto& w : c.warnings) std::cerr << "warning: " << w << '\n';
+}
+
 int run_analyze(const TrialsArgs& a) {
   const TrialPlan plan = plan_from_json(read_json_file(a.plan_file), a.plan_file);
   const std::string text = [&] {
@@ -89,6 +110,13 @@ int run_analyze(const TrialsArgs& a) {
   AnalysisOptions options;
   options.calibrate = !a.no_calibration;
   options.fit_thrust = a.fit_thrust;
+  if (a.coefficients != "drag" && a.coefficients != "drag+thrust" && a.coefficients != "auto")
+    throw InputError("--coefficients: '" + a.coefficients +
+                     "' is not known (expected drag, drag+thrust or auto)");
+  if (a.fit_thrust && a.coefficients != "drag")
+    throw InputError("--fit-thrust: given with --coefficients " + a.coefficients +
+                     " (expected one of the two)");
+  options.coefficients = a.coefficients;
   options.threads = a.threads;
   const TrialAnalysis analysis = analyze_trials(plan, trials, options);
   const std::string out = a.analysis_out.empty()
@@ -113,11 +141,12 @@ int run_analyze(const TrialsArgs& a) {
   std::cout << "Spearman (predicted vs measured): " << analysis.spearman
             << "; measured/predicted overall: " << analysis.overall_ratio << '\n';
   const Calibration& c = analysis.calibration;
-  if (c.done)
+  if (c.done) {
     std::cout << "calibration: surge drag " << c.drag_before << " -> " << c.drag_after << ", fin force scale "
               << c.thrust_before << " -> " << c.thrust_after << "; rms error " << c.rms_before_cm_s << " -> "
               << c.rms_after_cm_s << " cm/s\n";
-  else if (!c.skipped_because.empty())
+    print_uncertainty(c);
+  } else if (!c.skipped_because.empty())
     std::cout << "calibration skipped: " << c.skipped_because << '\n';
   std::cout << "wrote " << out << "/{analysis.json,figure6.svg" << (c.done ? ",calibrated.json" : "")
             << "}\n";
@@ -140,6 +169,8 @@ void register_trials(CLI::App& app, int& status) {
   plan->add_option("--sd", a->sd, "assumed trial-to-trial sd for the power check [default: 0.3cm/s]");
   plan->add_option("--out", a->out, "output folder [default: trials]");
   plan->add_option("--threads", a->threads, "worker threads [default: all cores]");
+  plan->add_flag("--open", a->open,
+                 "the open sheet (fin names and predictions on it), for pilots; default: blind, by code");
   plan->callback([a, &status] { status = guarded([&] { return run_plan(*a); }); });
 
   CLI::App* power =
@@ -156,6 +187,9 @@ void register_trials(CLI::App& app, int& status) {
   analyze->add_flag("--no-calibration", a->no_calibration, "skip fitting the body drag");
   analyze->add_flag("--fit-thrust", a->fit_thrust,
                     "also fit a fin force scale (the fin's added-mass coefficient)");
+  analyze->add_option(
+      "--coefficients", a->coefficients,
+      "what to fit: drag, drag+thrust (= --fit-thrust) or auto (the smaller AICc) [default: drag]");
   analyze->add_option("--threads", a->threads, "worker threads [default: all cores]");
   analyze->callback([a, &status] { status = guarded([&] { return run_analyze(*a); }); });
 }

@@ -6,6 +6,7 @@
 
 #include "core/error.h"
 #include "core/thread_pool.h"
+#include "materials/speed_interval.h"
 #include "python/bindings.h"
 #include "python/json_convert.h"
 #include "sim/design_io.h"
@@ -73,7 +74,14 @@ py::dict simulate_design(const FinDesign& design, bool trajectory, double sample
     options.sample_interval_s = sample_interval_s;
     r = simulate(model, options);
   });
-  py::dict d = from_json(result_to_json(r));
+  nlohmann::json j = result_to_json(r);
+  if (design.calibration)  // as the CLI: a calibrated prediction with its interval
+    without_gil([&] {
+      ThreadPool pool(resolve_thread_count(0));
+      j["steady_speed_95_cm_s"] =
+          speed_interval_to_json(predict_speed_interval(default_material_database(), design, pool));
+    });
+  py::dict d = from_json(j);
   if (trajectory) d["trajectory"] = recorder.arrays();
   return d;
 }

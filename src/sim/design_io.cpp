@@ -4,6 +4,7 @@
 
 #include "core/json_reader.h"
 #include "core/units.h"
+#include "sim/calibration.h"
 
 namespace finforge {
 namespace {
@@ -152,6 +153,10 @@ FinDesign design_from_json(const nlohmann::json& document, const std::string& so
   read_section(top, "body", source, design.body, read_body);
   read_section(top, "water", source, design.water, read_water);
   read_section(top, "simulation", source, design.simulation, read_simulation);
+  if (const nlohmann::json* section = top.child("calibration")) {
+    JsonObjectReader r(*section, source + ": calibration");
+    design.calibration = read_calibration(r);
+  }
   top.reject_unknown_keys();
   validate(design);
   return design;
@@ -200,6 +205,7 @@ nlohmann::json design_to_json(const FinDesign& d) {
       {"hydro_forces",
        d.simulation.hydro_distribution == HydroDistribution::kLumped ? "lumped" : "distributed"},
       {"steady_cycles", d.simulation.steady_cycles}};
+  if (d.calibration) j["calibration"] = calibration_to_json(*d.calibration);
   return j;
 }
 

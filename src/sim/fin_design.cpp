@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "sim/calibration.h"
 #include "sim/fin_shape.h"
 
 namespace finforge {
@@ -102,6 +103,7 @@ void validate(const FinDesign& d) {
   }
   if (d.simulation.steady_cycles < 1 || d.simulation.steady_cycles > 1000)
     reject("simulation.steady_cycles", d.simulation.steady_cycles, "1 .. 1000");
+  if (d.calibration) validate(*d.calibration);
 }
 
 double plate_modulus(const FinDef& fin) {

@@ -2,6 +2,7 @@
 // command line carry units in their names ("length_cm") or suffixes ("8cm").
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -97,6 +98,16 @@ struct SimulationDef {
   int steady_cycles = 3;  // whole tail-beat cycles at the end for the steady speed; >= 1
 };
 
+// What a tank calibration (`trials analyze`) leaves in the design it writes: how far to trust the fitted
+// coefficients, for predictions with intervals (materials/speed_interval.h). Absent: an uncalibrated design.
+struct CalibrationDef {
+  std::vector<std::string> coefficients;  // fitted, by design-file key: "surge_drag_coefficient", ...
+  std::vector<double> log_covariance;     // of their natural logs, p x p row-major; symmetric, PSD
+  double model_gap_fraction = 0.0;  // sd of a fin's true speed about the calibrated model, / speed; 0 .. 1
+  int residual_dof = 0;             // fins minus coefficients: the t quantile's; 0 = normal
+  std::string method;               // how, in words
+};
+
 struct FinDesign {
   std::string description;  // free text, kept through every file
   FinDef fin;
@@ -104,6 +115,7 @@ struct FinDesign {
   BodyDef body;
   WaterDef water;
   SimulationDef simulation;
+  std::optional<CalibrationDef> calibration;
 };
 
 // Limits on a simulation: one evaluation is at most an hour of swimming, a step at least 10 us, and at

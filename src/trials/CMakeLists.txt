@@ -1,3 +1,3 @@
 # Test-tank trials: statistics, randomised plans and sheets, analysis and calibration.
-add_library(finforge_trials trial_statistics.cpp trial_plan.cpp trial_analysis.cpp)
-target_link_libraries(finforge_trials PUBLIC finforge_materials)
+add_library(finforge_trials trial_statistics.cpp trial_plan.cpp trial_sheets.cpp trial_analysis.cpp calibration_fit.cpp)
+target_link_libraries(finforge_trials PUBLIC finforge_materials PRIVATE Eigen3::Eigen)

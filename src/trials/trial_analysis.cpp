@@ -79,70 +79,60 @@ double positive_number(const std::string& text, const std::string& where, const 
   return v;
 }
 
-void calibrate(const TrialPlan& plan, const std::vector<FinResult>& fins, const AnalysisOptions& o,
-               Calibration& c) {
-  std::vector<std::size_t> with_data;
+// The calibrated design: the fastest measured fin with the fitted coefficients and their uncertainty.
+void write_calibrated_design(const TrialPlan& plan, const std::vector<FinResult>& fins, Calibration& c) {
+  std::size_t best = 0;
   for (std::size_t i = 0; i < fins.size(); ++i)
-    if (fins[i].n > 0) with_data.push_back(i);
-  if (with_data.empty()) {
-    c.skipped_because = "no fin has a measured trial";
-    return;
-  }
-  if (o.fit_thrust && with_data.size() < 2) {
-    c.skipped_because = "fitting drag and thrust needs measured trials of at least 2 fins";
-    return;
-  }
-  const FinDesign& reference = plan.fins[with_data.front()].design;
-  c.drag_before = reference.body.surge_drag_coefficient;
-  c.thrust_before = reference.water.fin_added_mass_coefficient;
-  ThreadPool pool(resolve_thread_count(o.threads));
-  auto speeds_at = [&](double drag, double thrust) {
-    std::vector<FinDesign> designs;
-    for (std::size_t i = 0; i < fins.size(); ++i)
-      designs.push_back(with_coefficients(plan.fins[i].design, drag, thrust));
-    const std::vector<SimulationResult> results = simulate_all(designs, pool);
-    std::vector<double> v(fins.size(), 0.0);
-    for (std::size_t i = 0; i < fins.size(); ++i) v[i] = steady_cm_s(results[i]);
-    return v;
-  };
-  auto rms = [&](const std::vector<double>& v) {
-    double ss = 0.0;
-    int n = 0;
-    for (const auto i : with_data) {
-      ss += fins[i].n * (v[i] - fins[i].mean_cm_s) * (v[i] - fins[i].mean_cm_s);
-      n += fins[i].n;
-    }
-    return std::sqrt(ss / n);
-  };
-  std::vector<double> before(fins.size());
-  for (std::size_t i = 0; i < fins.size(); ++i) before[i] = fins[i].predicted_cm_s;
-  c.rms_before_cm_s = rms(before);
-  // Fitted in logs: both coefficients are positive and act multiplicatively.
-  auto objective = [&](const std::vector<double>& x) {
-    return rms(speeds_at(std::exp(x[0]), o.fit_thrust ? std::exp(x[1]) : c.thrust_before));
-  };
-  std::vector<double> x0{std::log(c.drag_before)};
-  if (o.fit_thrust) x0.push_back(std::log(c.thrust_before));
-  NelderMeadOptions fit;
-  fit.initial_step = 0.5;
-  fit.max_iterations = o.fit_thrust ? 120 : 60;
-  const std::vector<double> x = nelder_mead(objective, x0, fit).x;
-  c.drag_after = std::exp(x[0]);
-  c.thrust_after = o.fit_thrust ? std::exp(x[1]) : c.thrust_before;
-  c.calibrated_cm_s = speeds_at(c.drag_after, c.thrust_after);
-  c.rms_after_cm_s = rms(c.calibrated_cm_s);
-  const auto best = *std::max_element(with_data.begin(), with_data.end(),
-                                      [&](auto a, auto b) { return fins[a].mean_cm_s < fins[b].mean_cm_s; });
-  c.calibrated_design = plan.fins[best].design;
-  c.calibrated_design.body.surge_drag_coefficient = c.drag_after;
-  c.calibrated_design.water.fin_added_mass_coefficient = c.thrust_after;
-  std::ostringstream d;
-  d << "Calibrated by finforge trials analyze to " << with_data.size() << " measured fins: body surge drag "
-    << c.drag_before << " -> " << c.drag_after << ", fin force scale " << c.thrust_before << " -> "
-    << c.thrust_after << "; the fin is " << plan.fins[best].id << " (fastest measured). "
-    << plan.fins[best].design.description;
-  c.calibrated_design.description = d.str();
-  c.done = true;
+    if (fins[i].n > 0 && (fins[best].n == 0 || fins[i].mean_cm_s > fins[best].mean_cm_s)) best = i;
+  FinDesign& d = c.calibrated_design;
+  d = plan.fins[best].design;
+  d.body.surge_drag_coefficient = c.drag_after;
+  d.water.fin_added_mass_coefficient = c.thrust_after;
+  CalibrationDef u;
+  const std::size_t p = c.coefficients.size();
+  for (const auto& k : c.coefficients) u.coefficients.push_back(k.key);
+  u.log_covariance = c.log_covariance;
+  u.model_gap_fraction = std::min(1.0, c.model_gap_fraction);
+  u.residual_dof = c.residual_dof;
+  std::ostringstream m;
+  m << "least-squares covariance of the log coefficients at the Nelder-Mead fit to "
+    << c.calibrated_cm_s.size() << " planned fins' measured mean steady speeds (" << p << " coefficient"
+    << (p > 1 ? "s" : "") << ", selection " << c.selection << "); t quantile on " << c.residual_dof << " dof";
+  u.method = m.str();
+  d.calibration = u;
+  std::ostringstream text;
+  int measured = 0;
+  for (const auto& f : fins) measured += f.n > 0 ? 1 : 0;
+  text << "Calibrated by finforge trials analyze to " << measured << " measured fins: body surge drag "
+       << c.drag_before << " -> " << c.drag_after << ", fin force scale " << c.thrust_before << " -> "
+       << c.thrust_after << "; the fin is " << plan.fins[best].id << " (fastest measured). "
+       << plan.fins[best].design.description;
+  d.description = text.str();
+}
+
+nlohmann::json calibration_json(const Calibration& c) {
+  nlohmann::json j{{"surge_drag_coefficient", {{"before", c.drag_before}, {"after", c.drag_after}}},
+                   {"fin_added_mass_coefficient", {{"before", c.thrust_before}, {"after", c.thrust_after}}},
+                   {"rms_error_cm_s", {{"before", c.rms_before_cm_s}, {"after", c.rms_after_cm_s}}}};
+  nlohmann::json fitted = nlohmann::json::array();
+  for (const auto& k : c.coefficients)
+    fitted.push_back(
+        {{"key", k.key}, {"value", k.after}, {"log_sd", k.log_sd}, {"ci95", {k.ci95_low, k.ci95_high}}});
+  nlohmann::json candidates = nlohmann::json::array();
+  for (const auto& m : c.candidates)
+    candidates.push_back({{"coefficients", m.keys},
+                          {"weighted_rss_cm2_s2", m.weighted_rss},
+                          {"aicc", std::isnan(m.aicc) ? nlohmann::json(nullptr) : nlohmann::json(m.aicc)}});
+  j["uncertainty"] = {
+      {"method", c.calibrated_design.calibration ? c.calibrated_design.calibration->method : ""},
+      {"fitted", fitted},
+      {"correlation", c.coefficients.size() == 2 ? nlohmann::json(c.correlation) : nullptr},
+      {"residual_dof", c.residual_dof},
+      {"model_gap_fraction", c.model_gap_fraction},
+      {"selection", c.selection},
+      {"candidates", candidates},
+      {"warnings", c.warnings}};
+  return j;
 }
 
 }  // namespace
@@ -213,10 +203,14 @@ std::vector<MeasuredTrial> read_filled_sheet(const std::string& csv_text, const 
       throw InputError(at + ", column trial: " + trial_text + " appears again (first on line " +
                        std::to_string(s->second) + ")");
     seen_on[t.trial] = number;
-    t.fin = cell("fin");
-    if (t.fin != p->second->fin)
-      throw InputError(at + ", column fin: '" + t.fin + "' but trial " + trial_text + " of the plan swims '" +
-                       p->second->fin + "' (the sheet does not match the plan)");
+    // A blind sheet names the fin by its code: decoded here.
+    const PlannedFin& fin = *std::find_if(plan.fins.begin(), plan.fins.end(),
+                                          [&](const PlannedFin& f) { return f.id == p->second->fin; });
+    const std::string label = cell("fin");
+    if (label != sheet_label(plan, fin))
+      throw InputError(at + ", column fin: '" + label + "' but trial " + trial_text + " of the plan swims '" +
+                       sheet_label(plan, fin) + "' (the sheet does not match the plan)");
+    t.fin = fin.id;
     const std::string time = cell("measured_time_s"), distance = cell("measured_distance_m");
     t.notes = cell("notes");
     if (time.empty() && distance.empty()) continue;  // not swum yet
@@ -261,7 +255,17 @@ TrialAnalysis analyze_trials(const TrialPlan& plan, const std::vector<MeasuredTr
   }
   a.spearman = spearman(predicted, measured);
   a.overall_ratio = with_ratio > 0 ? std::exp(log_ratio_sum / with_ratio) : 0.0;
-  if (options.calibrate) calibrate(plan, a.fins, options, a.calibration);
+  if (options.calibrate) {
+    FinMeans data;
+    for (const FinResult& f : a.fins) {
+      data.mean_cm_s.push_back(f.mean_cm_s);
+      data.sd_cm_s.push_back(f.sd_cm_s);
+      data.n.push_back(f.n);
+    }
+    calibrate(plan, data, options.fit_thrust ? "drag+thrust" : options.coefficients, options.threads,
+              a.calibration);
+    if (a.calibration.done) write_calibrated_design(plan, a.fins, a.calibration);
+  }
   return a;
 }
 
@@ -288,10 +292,7 @@ nlohmann::json analysis_to_json(const TrialAnalysis& a) {
   j["missing_trials"] = a.missing_trials;
   const Calibration& c = a.calibration;
   if (c.done)
-    j["calibration"] = {
-        {"surge_drag_coefficient", {{"before", c.drag_before}, {"after", c.drag_after}}},
-        {"fin_added_mass_coefficient", {{"before", c.thrust_before}, {"after", c.thrust_after}}},
-        {"rms_error_cm_s", {{"before", c.rms_before_cm_s}, {"after", c.rms_after_cm_s}}}};
+    j["calibration"] = calibration_json(c);
   else
     j["calibration"] = {{"skipped", c.skipped_because.empty() ? "not asked" : c.skipped_because}};
   return j;

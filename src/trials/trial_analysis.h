@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "trials/calibration_fit.h"
 #include "trials/trial_plan.h"
 
 namespace finforge {
@@ -38,17 +39,9 @@ struct FinResult {
 struct AnalysisOptions {
   bool calibrate = true;
   bool fit_thrust = false;  // also fit the fin's added-mass coefficient, which scales every fin force
+  // "drag", "drag+thrust" (what fit_thrust asks for) or "auto" (chosen by AICc; calibration_fit.h)
+  std::string coefficients = "drag";
   int threads = 0;
-};
-
-struct Calibration {
-  bool done = false;
-  std::string skipped_because;
-  double drag_before = 0.0, drag_after = 0.0;          // body.surge_drag_coefficient
-  double thrust_before = 1.0, thrust_after = 1.0;      // water.fin_added_mass_coefficient
-  double rms_before_cm_s = 0.0, rms_after_cm_s = 0.0;  // over the fins' mean speeds
-  std::vector<double> calibrated_cm_s;                 // per fin, in plan order
-  FinDesign calibrated_design;                         // the best measured fin with the fitted coefficients
 };
 
 struct TrialAnalysis {

@@ -9,7 +9,9 @@
 #include "core/error.h"
 #include "core/json_reader.h"
 #include "core/svg_plot.h"
+#include "core/thread_pool.h"
 #include "materials/material_match.h"
+#include "materials/speed_interval.h"
 #include "optim/optimizer.h"
 #include "sim/design_io.h"
 #include "sim/simulation.h"
@@ -58,7 +60,36 @@ void check_power(TrialPlan& plan) {
                           " would reach 0.8 (two-sided t test, alpha 0.05)");
 }
 
+// "A" .. "Z", "AA", "AB", ...
+std::string letters(std::size_t i) {
+  std::string s;
+  for (std::size_t k = i + 1; k > 0; k = (k - 1) / 26)
+    s.insert(s.begin(), static_cast<char>('A' + (k - 1) % 26));
+  return s;
+}
+
+// Codes in a seeded shuffle, so that the first design file is not always "A".
+void assign_codes(TrialPlan& plan) {
+  const auto order = block_orders(static_cast<int>(plan.fins.size()), 1, plan.def.seed ^ 0xb11dULL).front();
+  for (std::size_t i = 0; i < plan.fins.size(); ++i) plan.fins[order[i]].code = letters(i);
+}
+
+// Calibrated designs carry the interval of their prediction.
+void add_intervals(TrialPlan& plan, const MaterialDatabase& db) {
+  ThreadPool pool(resolve_thread_count(plan.def.threads));
+  for (PlannedFin& f : plan.fins) {
+    if (!f.design.calibration) continue;
+    const SpeedInterval s = predict_speed_interval(db, f.design, pool);
+    f.predicted_low_95_cm_s = s.low_cm_s;
+    f.predicted_high_95_cm_s = s.high_cm_s;
+  }
+}
+
 }  // namespace
+
+const std::string& sheet_label(const TrialPlan& plan, const PlannedFin& fin) {
+  return plan.def.blind && !fin.code.empty() ? fin.code : fin.id;
+}
 
 void validate(const TrialPlanDef& d) {
   if (d.replicates < 1 || d.replicates > 100)
@@ -121,10 +152,12 @@ TrialPlan make_trial_plan(const std::vector<std::string>& files, const TrialPlan
     fin.expected_time_s = fin.predicted_cm_s > 0 ? def.distance_m / (fin.predicted_cm_s / 100.0) : 0.0;
     plan.fins.push_back(std::move(fin));
   }
+  if (def.blind) assign_codes(plan);
   const auto orders = block_orders(static_cast<int>(plan.fins.size()), def.replicates, def.seed);
   int trial = 1;
   for (int b = 0; b < def.replicates; ++b)
     for (const int f : orders[b]) plan.trials.push_back({trial++, b + 1, plan.fins[f].id});
+  add_intervals(plan, db);
   check_power(plan);
   return plan;
 }
@@ -141,7 +174,8 @@ nlohmann::json plan_to_json(const TrialPlan& p) {
   j["assumed_sd_cm_s"] = p.def.assumed_sd_m_s * 100.0;
   j["predicted_speed"] = "steady speed over the simulation's last tail-beat cycles, cm/s";
   j["fins"] = nlohmann::json::array();
-  for (const auto& f : p.fins)
+  if (p.def.blind) j["blind"] = true;  // absent: the open plans of before, unchanged
+  for (const auto& f : p.fins) {
     j["fins"].push_back({{"fin", f.id},
                          {"design_file", f.design_file},
                          {"material", f.design.fin.material_code},
@@ -151,6 +185,10 @@ nlohmann::json plan_to_json(const TrialPlan& p) {
                          {"predicted_max_cm_s", f.predicted_max_cm_s},
                          {"expected_time_s", f.expected_time_s},
                          {"design", design_to_json(f.design)}});
+    if (p.def.blind) j["fins"].back()["code"] = f.code;
+    if (f.design.calibration)
+      j["fins"].back()["predicted_95_cm_s"] = {f.predicted_low_95_cm_s, f.predicted_high_95_cm_s};
+  }
   j["trials"] = nlohmann::json::array();
   for (const auto& t : p.trials)
     j["trials"].push_back({{"trial", t.trial}, {"block", t.block}, {"fin", t.fin}});
@@ -174,6 +212,8 @@ TrialPlan plan_from_json(const nlohmann::json& doc, const std::string& source) {
   r.number("distance_m", p.def.distance_m);
   r.number("settle_s", p.def.settle_s);
   r.number("assumed_sd_cm_s", p.def.assumed_sd_m_s, 0.01);
+  p.def.blind = false;
+  r.boolean("blind", p.def.blind);
   const nlohmann::json* fins = r.child("fins");
   const nlohmann::json* trials = r.child("trials");
   if (fins == nullptr || !fins->is_array() || fins->empty())
@@ -194,6 +234,15 @@ TrialPlan plan_from_json(const nlohmann::json& doc, const std::string& source) {
     f.number("predicted_min_cm_s", fin.predicted_min_cm_s);
     f.number("predicted_max_cm_s", fin.predicted_max_cm_s);
     f.number("expected_time_s", fin.expected_time_s);
+    f.string("code", fin.code);
+    if (p.def.blind && fin.code.empty())
+      throw InputError(f.field("code") + ": missing (expected a blind fin's code)");
+    if (const nlohmann::json* ci = f.child("predicted_95_cm_s"); ci != nullptr) {
+      if (!ci->is_array() || ci->size() != 2 || !(*ci)[0].is_number() || !(*ci)[1].is_number())
+        throw InputError(f.field("predicted_95_cm_s") + ": expected [low, high] in cm/s");
+      fin.predicted_low_95_cm_s = (*ci)[0].get<double>();
+      fin.predicted_high_95_cm_s = (*ci)[1].get<double>();
+    }
     const nlohmann::json* design = f.child("design");
     if (design == nullptr) throw InputError(f.field("design") + ": missing");
     fin.design = design_from_json(*design, f.field("design"));
@@ -220,7 +269,10 @@ TrialPlan plan_from_json(const nlohmann::json& doc, const std::string& source) {
   return p;
 }
 
-const std::vector<std::string>& plan_csv_columns() {
+const std::vector<std::string>& plan_csv_columns(bool blind) {
+  static const std::vector<std::string> blind_columns = {
+      "trial", "block", "fin", "settle_s", "distance_m", "measured_time_s", "measured_distance_m", "notes"};
+  if (blind) return blind_columns;
   static const std::vector<std::string> columns = {"trial",
                                                    "block",
                                                    "fin",
@@ -245,11 +297,16 @@ const std::vector<std::string>& plan_csv_columns() {
 
 std::string plan_to_csv(const TrialPlan& p) {
   std::ostringstream o;
-  const auto& columns = plan_csv_columns();
+  const auto& columns = plan_csv_columns(p.def.blind);
   for (std::size_t i = 0; i < columns.size(); ++i) o << (i ? "," : "") << columns[i];
   o << '\n';
   for (const auto& t : p.trials) {
     const PlannedFin& f = *std::find_if(p.fins.begin(), p.fins.end(), [&](auto& x) { return x.id == t.fin; });
+    if (p.def.blind) {
+      o << t.trial << ',' << t.block << ',' << csv_field(f.code) << ',' << num(p.def.settle_s) << ','
+        << num(p.def.distance_m) << ",,,\n";
+      continue;
+    }
     const FinDesign& d = f.design;
     o << t.trial << ',' << t.block << ',' << csv_field(f.id) << ',' << csv_field(d.fin.material_code) << ','
       << num(d.fin.length_m * 100) << ',' << num(d.fin.height_m * 100) << ',' << num(d.fin.thickness_m * 1e3)
@@ -271,7 +328,9 @@ void write_trial_plan(const TrialPlan& plan, const std::string& dir) {
         std::filesystem::absolute(f.design_file).lexically_relative(std::filesystem::absolute(d)).string();
   write_file_atomically((d / "plan.json").string(), plan_to_json(relative).dump(2) + "\n");
   write_file_atomically((d / "plan.csv").string(), plan_to_csv(plan));
-  write_file_atomically((d / "sheet.html").string(), plan_to_html(plan));
+  write_file_atomically((d / "sheet.html").string(),
+                        plan.def.blind ? blind_sheet_html(plan) : plan_to_html(plan));
+  if (plan.def.blind) write_file_atomically((d / "key.html").string(), key_sheet_html(plan));
 }
 
 std::string plan_to_html(const TrialPlan& p) {

@@ -20,6 +20,10 @@ struct TrialPlanDef {
   double settle_s = 20.0;   // swimming before the timing starts, s; >= 0 (the paper: "steady speed")
   double assumed_sd_m_s = 0.003;  // trial-to-trial spread for the power check, m/s; > 0 (an assumption)
   int threads = 0;
+  // Blind (the default): the operator's sheet (sheet.html, plan.csv) names fins by code (A, B, ...) and
+  // shows no prediction, so the stopwatch cannot favour one; key.html and plan.json hold the key and the
+  // predictions; `trials analyze` decodes. false: the open sheet of before, for pilots.
+  bool blind = true;
 };
 
 struct PlannedFin {
@@ -31,6 +35,10 @@ struct PlannedFin {
   double predicted_min_cm_s = 0.0;  // over the material's modulus range
   double predicted_max_cm_s = 0.0;
   double expected_time_s = 0.0;  // distance / nominal speed
+  std::string code;              // blind plans: the label on the fin and the sheet ("A", "B", ...)
+  // A calibrated design (design.calibration): the 95 % interval of its steady speed
+  // (materials/speed_interval.h); 0, 0 otherwise.
+  double predicted_low_95_cm_s = 0.0, predicted_high_95_cm_s = 0.0;
 };
 
 struct PlannedTrial {
@@ -59,12 +67,19 @@ TrialPlan make_trial_plan(const std::vector<std::string>& design_files, const Tr
 nlohmann::json plan_to_json(const TrialPlan& plan);
 TrialPlan plan_from_json(const nlohmann::json& document, const std::string& source);
 
-// The CSV columns, in order; the last three are for the operator to fill in.
-const std::vector<std::string>& plan_csv_columns();
+// The CSV columns, in order; the last three are for the operator to fill in. Blind: no material,
+// geometry or prediction.
+const std::vector<std::string>& plan_csv_columns(bool blind = false);
 std::string plan_to_csv(const TrialPlan& plan);
 std::string plan_to_html(const TrialPlan& plan);
 
-// Writes DIR/plan.json, DIR/plan.csv and DIR/sheet.html (each atomically).
+// Blind plans: the operator's sheet (codes, no predictions) and the key sheet (trial_sheets.cpp).
+std::string blind_sheet_html(const TrialPlan& plan);
+std::string key_sheet_html(const TrialPlan& plan);
+// The fin's label on the sheet: its code in a blind plan, else its id.
+const std::string& sheet_label(const TrialPlan& plan, const PlannedFin& fin);
+
+// Writes DIR/plan.json, DIR/plan.csv and DIR/sheet.html (and DIR/key.html when blind), each atomically.
 void write_trial_plan(const TrialPlan& plan, const std::string& dir);
 
 }  // namespace finforge

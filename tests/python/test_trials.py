@@ -12,11 +12,13 @@ SIX = sorted((EXAMPLES / "trials" / "paper_six_fins").glob("*_*.json"))
 
 
 def fill(plan_dir, factor, seed):
-    """A filled sheet: every trial timed at `factor` x the prediction, with 5 % seeded noise."""
+    """A filled sheet: every trial timed at `factor` x the prediction, with 5 % seeded noise. The sheet
+    is blind (fins by code), so the predictions come from the key in plan.json."""
     rows = list(csv.DictReader(open(plan_dir / "plan.csv")))
+    key = {f["code"]: f["predicted_speed_cm_s"] for f in json.loads((plan_dir / "plan.json").read_text())["fins"]}
     rng = random.Random(seed)
     for r in rows:
-        speed = factor * float(r["predicted_speed_cm_s"]) / 100 * (1 + 0.05 * rng.gauss(0, 1))
+        speed = factor * key[r["fin"]] / 100 * (1 + 0.05 * rng.gauss(0, 1))
         r["measured_distance_m"] = "1"
         r["measured_time_s"] = f"{1 / speed:.3f}"
     with open(plan_dir / "filled.csv", "w", newline="") as f:
@@ -29,7 +31,7 @@ def fill(plan_dir, factor, seed):
 def test_plan_writes_the_cli_files(scratch):
     cli("trials", "plan", *SIX, "--out", scratch / "cli", "--seed", "3")
     p = finforge.trials.plan(SIX, out=scratch / "py", seed=3)
-    for name in ("plan.csv", "sheet.html"):
+    for name in ("plan.csv", "sheet.html", "key.html"):
         assert (scratch / "py" / name).read_bytes() == (scratch / "cli" / name).read_bytes()
     written = json.loads((scratch / "py" / "plan.json").read_text())
     assert p["trials"] == written["trials"]

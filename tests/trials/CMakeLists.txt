@@ -1,1 +1,1 @@
-finforge_test(trials_tests SOURCES trials_test.cpp LIBS finforge_trials)
+finforge_test(trials_tests SOURCES trials_test.cpp calibration_fit_test.cpp LIBS finforge_trials)

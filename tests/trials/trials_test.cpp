@@ -93,7 +93,8 @@ std::string filled_sheet(const TrialPlan& plan, const std::function<double(const
     const PlannedFin& f =
         *std::find_if(plan.fins.begin(), plan.fins.end(), [&](auto& x) { return x.id == t.fin; });
     o.precision(12);
-    o << t.trial << ',' << t.block << ',' << t.fin << ',' << 100.0 / speed_cm_s(f) << ",1.0,\"calm, 21 C\"\n";
+    o << t.trial << ',' << t.block << ',' << sheet_label(plan, f) << ',' << 100.0 / speed_cm_s(f)
+      << ",1.0,\"calm, 21 C\"\n";
   }
   return o.str();
 }
@@ -102,6 +103,7 @@ TEST(TrialPlan, PlansEveryFinWithItsPredictionAndWritesTheThreeFiles) {
   const auto dir = scratch_dir("plan");
   TrialPlanDef def;
   def.replicates = 4;
+  def.blind = false;  // the open sheet, for pilots
   const TrialPlan plan = make_trial_plan(three_fins(dir), def, default_material_database());
   ASSERT_EQ(plan.trials.size(), 12u);
   for (const auto& f : plan.fins) {
@@ -129,6 +131,43 @@ TEST(TrialPlan, PlansEveryFinWithItsPredictionAndWritesTheThreeFiles) {
     EXPECT_NEAR(back.fins[i].design.fin.youngs_modulus_pa / plan.fins[i].design.fin.youngs_modulus_pa, 1.0,
                 1e-12);
   }
+}
+
+TEST(TrialPlan, BlindSheetShowsCodesOnlyAndTheKeyAndAnalysisDecodeThem) {
+  const auto dir = scratch_dir("blind");
+  TrialPlanDef def;
+  def.replicates = 2;
+  const TrialPlan plan = make_trial_plan(three_fins(dir), def, default_material_database());
+  write_trial_plan(plan, (dir / "out").string());
+  std::set<std::string> codes;
+  for (const auto& f : plan.fins) codes.insert(f.code);
+  EXPECT_EQ(codes, (std::set<std::string>{"A", "B", "C"}));
+  const std::string csv = read_text(dir / "out" / "plan.csv"), sheet = read_text(dir / "out" / "sheet.html");
+  EXPECT_EQ(csv.substr(0, csv.find('\n')),
+            "trial,block,fin,settle_s,distance_m,measured_time_s,measured_distance_m,notes");
+  for (const auto& f : plan.fins) {
+    // Neither the operator's CSV nor the sheet names a fin, its material or a prediction.
+    for (const std::string& text : {csv, sheet}) {
+      EXPECT_EQ(text.find(f.id), std::string::npos) << f.id;
+      EXPECT_EQ(text.find(f.design.fin.material_code), std::string::npos) << f.design.fin.material_code;
+    }
+    EXPECT_NE(read_text(dir / "out" / "key.html").find(f.id), std::string::npos);
+  }
+  EXPECT_EQ(sheet.find("predicted"), std::string::npos);
+  EXPECT_EQ(sheet.find("expected"), std::string::npos);
+  const TrialPlan back =
+      plan_from_json(parse_json_text(read_text(dir / "out" / "plan.json"), "plan"), "plan");
+  ASSERT_TRUE(back.def.blind);
+  const auto trials =
+      read_filled_sheet(filled_sheet(back, [](const PlannedFin&) { return 2.0; }), "sheet", back);
+  ASSERT_EQ(trials.size(), 6u);
+  for (const auto& t : trials)
+    EXPECT_TRUE(std::any_of(plan.fins.begin(), plan.fins.end(), [&](auto& f) { return f.id == t.fin; }));
+  // A fin's id where its code belongs is refused, naming the line and what the plan expects.
+  std::string wrong = filled_sheet(back, [](const PlannedFin&) { return 2.0; });
+  const auto first = back.trials.front();
+  wrong.replace(wrong.find("\n1,1,") + 5, 1, first.fin);
+  EXPECT_THROW(read_filled_sheet(wrong, "sheet", back), InputError);
 }
 
 TEST(TrialAnalysis, CalibrationRecoversTheDragThatMadeTheMeasurements) {
@@ -210,6 +249,7 @@ TEST(TrialAnalysis, EveryBadRowIsNamedByLineAndColumn) {
   const auto dir = scratch_dir("bad_sheet");
   TrialPlanDef def;
   def.replicates = 1;
+  def.blind = false;  // fin names on the sheet (a blind sheet's codes are tested above)
   const TrialPlan plan = make_trial_plan(three_fins(dir), def, default_material_database());
   const std::string header = "trial,block,fin,measured_time_s,measured_distance_m,notes\n";
   const std::string fin1 = plan.trials[0].fin, fin2 = plan.trials[1].fin;

@@ -1,0 +1,136 @@
+#include "materials/speed_interval.h"
+
+#include <algorithm>
+#include <boost/math/distributions/normal.hpp>
+#include <boost/math/distributions/students_t.hpp>
+#include <cmath>
+
+#include "sim/batch.h"
+#include "sim/calibration.h"
+
+namespace finforge {
+namespace {
+
+double steady_cm_s(const SimulationResult& r) {
+  return r.valid ? r.steady_speed_m_s * 100.0 : 0.0;
+}
+
+// The variants one design needs, in order: nominal; each coefficient at -h, +h; modulus min, max (if a
+// uniform fin is bound to a material with a range); thickness at the printer's error min, max.
+struct Plan {
+  std::size_t coefficients = 0;
+  bool modulus = false, thickness = false;
+  std::size_t size() const { return 1 + 2 * coefficients + (modulus ? 2 : 0) + (thickness ? 2 : 0); }
+};
+
+Plan variants(const MaterialDatabase& db, const FinDesign& d, std::vector<FinDesign>& out) {
+  Plan p;
+  out.push_back(d);
+  if (d.calibration) {
+    p.coefficients = d.calibration->coefficients.size();
+    for (const std::string& key : d.calibration->coefficients)
+      for (const double sign : {-1.0, 1.0}) {
+        FinDesign v = d;
+        set_coefficient(v, key, coefficient(d, key) * std::exp(sign * kCoefficientLogStep));
+        out.push_back(v);
+      }
+  }
+  const Material* m = d.fin.material_code.empty() ? nullptr : db.find(d.fin.material_code);
+  if (m != nullptr && m->modulus_pa && d.fin.bands.empty() && m->modulus_pa->max > m->modulus_pa->min) {
+    p.modulus = true;
+    for (const double e : {m->modulus_pa->min, m->modulus_pa->max}) {
+      FinDesign v = d;
+      v.fin.youngs_modulus_pa = e;
+      out.push_back(v);
+    }
+  }
+  if (m != nullptr) {
+    p.thickness = true;
+    for (const double err : {db.printer().thickness_error_min_m, db.printer().thickness_error_max_m}) {
+      FinDesign v = d;
+      v.fin.thickness_m = std::max(1e-5, d.fin.thickness_m + err);
+      if (v.fin.tip_thickness_m > 0) v.fin.tip_thickness_m = std::max(1e-5, v.fin.tip_thickness_m + err);
+      out.push_back(v);
+    }
+  }
+  return p;
+}
+
+// A uniform spread of an input over [a, b] moves the speed over the range of its three values; that
+// range's uniform sd.
+double uniform_sd(double a, double nominal, double b) {
+  return (std::max({a, nominal, b}) - std::min({a, nominal, b})) / std::sqrt(12.0);
+}
+
+SpeedInterval reduce(const FinDesign& d, const Plan& p, std::span<const SimulationResult> r) {
+  SpeedInterval s;
+  s.simulations = static_cast<int>(p.size());
+  for (const auto& x : r) s.valid = s.valid && x.valid;
+  s.nominal_cm_s = steady_cm_s(r[0]);
+  std::size_t k = 1;
+  double var = 0.0;
+  if (p.coefficients > 0) {
+    const CalibrationDef& c = *d.calibration;
+    for (std::size_t j = 0; j < p.coefficients; ++j, k += 2)
+      s.gradient_cm_s.push_back((steady_cm_s(r[k + 1]) - steady_cm_s(r[k])) / (2 * kCoefficientLogStep));
+    for (std::size_t i = 0; i < p.coefficients; ++i)
+      for (std::size_t j = 0; j < p.coefficients; ++j)
+        var += s.gradient_cm_s[i] * c.log_covariance[i * p.coefficients + j] * s.gradient_cm_s[j];
+    s.coefficients_sd_cm_s = std::sqrt(std::max(0.0, var));
+    s.model_gap_sd_cm_s = c.model_gap_fraction * std::abs(s.nominal_cm_s);
+    s.quantile = two_sided_95_quantile(c.residual_dof);
+  }
+  if (p.modulus) {
+    s.modulus_sd_cm_s = uniform_sd(steady_cm_s(r[k]), s.nominal_cm_s, steady_cm_s(r[k + 1]));
+    k += 2;
+  }
+  if (p.thickness) s.thickness_sd_cm_s = uniform_sd(steady_cm_s(r[k]), s.nominal_cm_s, steady_cm_s(r[k + 1]));
+  s.sd_cm_s =
+      std::sqrt(s.coefficients_sd_cm_s * s.coefficients_sd_cm_s + s.modulus_sd_cm_s * s.modulus_sd_cm_s +
+                s.thickness_sd_cm_s * s.thickness_sd_cm_s + s.model_gap_sd_cm_s * s.model_gap_sd_cm_s);
+  s.low_cm_s = s.nominal_cm_s - s.quantile * s.sd_cm_s;
+  s.high_cm_s = s.nominal_cm_s + s.quantile * s.sd_cm_s;
+  return s;
+}
+
+}  // namespace
+
+nlohmann::json speed_interval_to_json(const SpeedInterval& s) {
+  return {{"nominal", s.nominal_cm_s},
+          {"low", s.low_cm_s},
+          {"high", s.high_cm_s},
+          {"sd", s.sd_cm_s},
+          {"sd_coefficients", s.coefficients_sd_cm_s},
+          {"sd_modulus", s.modulus_sd_cm_s},
+          {"sd_thickness", s.thickness_sd_cm_s},
+          {"sd_model_gap", s.model_gap_sd_cm_s},
+          {"quantile", s.quantile},
+          {"valid", s.valid},
+          {"simulations", s.simulations}};
+}
+
+double two_sided_95_quantile(int dof) {
+  if (dof <= 0) return boost::math::quantile(boost::math::normal_distribution<double>(), 0.975);
+  return boost::math::quantile(boost::math::students_t_distribution<double>(dof), 0.975);
+}
+
+std::vector<SpeedInterval> predict_speed_intervals(const MaterialDatabase& db,
+                                                   std::span<const FinDesign> designs, ThreadPool& pool) {
+  std::vector<FinDesign> all;
+  std::vector<Plan> plans;
+  for (const FinDesign& d : designs) plans.push_back(variants(db, d, all));
+  const std::vector<SimulationResult> results = simulate_all(all, pool);
+  std::vector<SpeedInterval> out;
+  std::size_t at = 0;
+  for (std::size_t i = 0; i < designs.size(); ++i) {
+    out.push_back(reduce(designs[i], plans[i], std::span(results).subspan(at, plans[i].size())));
+    at += plans[i].size();
+  }
+  return out;
+}
+
+SpeedInterval predict_speed_interval(const MaterialDatabase& db, const FinDesign& design, ThreadPool& pool) {
+  return predict_speed_intervals(db, std::span(&design, 1), pool).front();
+}
+
+}  // namespace finforge

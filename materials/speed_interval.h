@@ -1,0 +1,44 @@
+// A predicted steady speed with its 95 % interval: what a tank trial of the printed fin should show.
+// Three sources of spread, combined as independent variances (the delta method, one simulation pair per
+// input):
+//   - the calibrated coefficients (design.calibration: their log covariance, a t quantile on its dof),
+//   - the bound material's modulus range (a uniform spread of the print's true modulus over it),
+//   - the printer's thickness error (uniform over printed minus nominal),
+// plus the calibration's model gap (a fin's true speed about the calibrated model, as a fraction).
+// An uncalibrated design without a material has a zero-width interval.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <span>
+#include <vector>
+
+#include "core/thread_pool.h"
+#include "materials/material_database.h"
+#include "sim/fin_design.h"
+
+namespace finforge {
+
+struct SpeedInterval {
+  bool valid = true;  // false: a variant diverged (the interval is then not to be trusted)
+  double nominal_cm_s = 0, low_cm_s = 0, high_cm_s = 0, sd_cm_s = 0;
+  double coefficients_sd_cm_s = 0, modulus_sd_cm_s = 0, thickness_sd_cm_s = 0, model_gap_sd_cm_s = 0;
+  std::vector<double> gradient_cm_s;  // d speed / d ln(coefficient), one per calibration coefficient
+  double quantile = 1.96;             // the half-width in sds: t(0.975, dof), or the normal's
+  int simulations = 0;
+};
+
+// log step of the coefficients' central differences (5 %: well above the simulator's noise floor).
+constexpr double kCoefficientLogStep = 0.05;
+
+std::vector<SpeedInterval> predict_speed_intervals(const MaterialDatabase& db,
+                                                   std::span<const FinDesign> designs, ThreadPool& pool);
+SpeedInterval predict_speed_interval(const MaterialDatabase& db, const FinDesign& design, ThreadPool& pool);
+
+// {"nominal", "low", "high", "sd", "sd_coefficients", "sd_modulus", "sd_thickness", "sd_model_gap"} in
+// cm/s, "quantile", "valid", "simulations".
+nlohmann::json speed_interval_to_json(const SpeedInterval& interval);
+
+// t(0.975, dof) for dof >= 1, the normal's 1.95996 for dof 0 (Boost.Math).
+double two_sided_95_quantile(int dof);
+
+}  // namespace finforge

@@ -1,0 +1,213 @@
+#include "trials/calibration_fit.h"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "core/thread_pool.h"
+#include "materials/speed_interval.h"
+#include "optim/nelder_mead.h"
+#include "sim/batch.h"
+#include "sim/calibration.h"
+
+namespace finforge {
+namespace {
+
+constexpr const char* kDrag = "surge_drag_coefficient";
+constexpr const char* kThrust = "fin_added_mass_coefficient";
+
+struct Fit {
+  const TrialPlan& plan;
+  const FinMeans& data;
+  std::vector<std::size_t> with_data;
+  double drag_before = 0, thrust_before = 1;
+  ThreadPool& pool;
+
+  // Every fin's steady speed with the keys at exp(x) (the drag and thrust at their values before
+  // unless fitted, as the one-coefficient calibration always did).
+  std::vector<double> speeds(const std::vector<std::string>& keys, const std::vector<double>& x) const {
+    std::vector<FinDesign> designs;
+    for (const PlannedFin& f : plan.fins) {
+      FinDesign d = f.design;
+      d.body.surge_drag_coefficient = drag_before;
+      d.water.fin_added_mass_coefficient = thrust_before;
+      for (std::size_t j = 0; j < keys.size(); ++j) set_coefficient(d, keys[j], std::exp(x[j]));
+      designs.push_back(d);
+    }
+    const std::vector<SimulationResult> r = simulate_all(designs, pool);
+    std::vector<double> v(r.size(), 0.0);
+    for (std::size_t i = 0; i < r.size(); ++i) v[i] = r[i].valid ? r[i].steady_speed_m_s * 100.0 : 0.0;
+    return v;
+  }
+  double weighted_rss(const std::vector<double>& v) const {
+    double ss = 0.0;
+    for (const auto i : with_data) ss += data.n[i] * (v[i] - data.mean_cm_s[i]) * (v[i] - data.mean_cm_s[i]);
+    return ss;
+  }
+  double rms(const std::vector<double>& v) const {
+    int n = 0;
+    for (const auto i : with_data) n += data.n[i];
+    return std::sqrt(weighted_rss(v) / n);
+  }
+  ModelCandidate fit(const std::vector<std::string>& keys) const {
+    std::vector<double> x0;
+    for (const auto& k : keys) x0.push_back(std::log(k == kDrag ? drag_before : thrust_before));
+    NelderMeadOptions o;
+    o.initial_step = 0.5;
+    o.max_iterations = keys.size() > 1 ? 120 : 60;
+    ModelCandidate c;
+    c.keys = keys;
+    c.x = nelder_mead([&](const std::vector<double>& x) { return rms(speeds(keys, x)); }, x0, o).x;
+    c.weighted_rss = weighted_rss(speeds(keys, c.x));
+    c.aicc = aicc(c.weighted_rss, static_cast<int>(with_data.size()), static_cast<int>(keys.size()));
+    return c;
+  }
+  // m x p, row-major, over the fins with data: d f_i / d theta_j by central differences.
+  std::vector<double> jacobian(const ModelCandidate& c) const {
+    const std::size_t p = c.keys.size(), m = with_data.size();
+    std::vector<double> j(m * p);
+    for (std::size_t k = 0; k < p; ++k) {
+      std::vector<double> lo = c.x, hi = c.x;
+      lo[k] -= kCoefficientLogStep;
+      hi[k] += kCoefficientLogStep;
+      const std::vector<double> a = speeds(c.keys, lo), b = speeds(c.keys, hi);
+      for (std::size_t r = 0; r < m; ++r)
+        j[r * p + k] = (b[with_data[r]] - a[with_data[r]]) / (2 * kCoefficientLogStep);
+    }
+    return j;
+  }
+};
+
+// The pooled within-fin (trial-to-trial) variance and its dof.
+std::pair<double, int> within_fin_variance(const Fit& f) {
+  double within = 0.0;
+  int dof = 0;
+  for (const auto i : f.with_data)
+    if (f.data.n[i] > 1) {
+      within += (f.data.n[i] - 1) * f.data.sd_cm_s[i] * f.data.sd_cm_s[i];
+      dof += f.data.n[i] - 1;
+    }
+  return {dof > 0 ? within / dof : 0.0, dof};
+}
+
+// sd of a fin's true speed about the fit, beyond what trial noise explains, as a fraction of its speed:
+// the fin means' squared relative residuals less their trial-noise share (the pooled within-fin variance
+// over n_i), averaged over m - p.
+double model_gap(const Fit& f, const std::vector<double>& fitted, int p) {
+  const auto [within, dof] = within_fin_variance(f);
+  const int m = static_cast<int>(f.with_data.size());
+  if (dof == 0 || m <= p) return 0.0;
+  double excess = 0.0;
+  for (const auto i : f.with_data) {
+    const double r = f.data.mean_cm_s[i] - fitted[i];
+    if (fitted[i] > 0) excess += (r * r - within / f.data.n[i]) / (fitted[i] * fitted[i]);
+  }
+  return std::sqrt(std::max(0.0, excess / (m - p)));
+}
+
+void record_uncertainty(const Fit& f, const ModelCandidate& best, Calibration& c) {
+  const int m = static_cast<int>(f.with_data.size()), p = static_cast<int>(best.keys.size());
+  // s^2 from the fin means' scatter about the fit, never below the trial noise (the pooled within-fin
+  // variance), which alone stands when there are no more fins than coefficients.
+  const auto [within, within_dof] = within_fin_variance(f);
+  c.residual_dof = m - p > 0 ? m - p : within_dof;
+  const double s2 = std::max(m - p > 0 ? best.weighted_rss / (m - p) : 0.0, within);
+  std::vector<int> n;
+  for (const auto i : f.with_data) n.push_back(f.data.n[i]);
+  c.log_covariance = least_squares_covariance(f.jacobian(best), m, p, n, s2);
+  const double t = two_sided_95_quantile(c.residual_dof);
+  for (int k = 0; k < p; ++k) {
+    FittedCoefficient fc;
+    fc.key = best.keys[k];
+    fc.before = fc.key == kDrag ? f.drag_before : f.thrust_before;
+    fc.after = std::exp(best.x[k]);
+    fc.log_sd = c.log_covariance.empty() ? std::numeric_limits<double>::infinity()
+                                         : std::sqrt(c.log_covariance[k * p + k]);
+    fc.ci95_low = std::exp(best.x[k] - t * fc.log_sd);
+    fc.ci95_high = std::exp(best.x[k] + t * fc.log_sd);
+    c.coefficients.push_back(fc);
+  }
+  if (c.log_covariance.empty()) {
+    c.warnings.push_back("the measured fins cannot separate the fitted coefficients at all (singular fit)");
+    c.log_covariance.assign(p * p, 0.0);
+    for (int k = 0; k < p; ++k) c.log_covariance[k * p + k] = 1.0;  // a factor e: no information
+  }
+  if (p == 2) {
+    c.correlation = c.log_covariance[1] / std::sqrt(c.log_covariance[0] * c.log_covariance[3]);
+    if (std::abs(c.correlation) > 0.95) {
+      std::ostringstream w;
+      w << "these fins hardly separate the surge drag from the fin force scale (correlation " << c.correlation
+        << "): their intervals are wide; `trials next` picks fins that separate them";
+      c.warnings.push_back(w.str());
+    }
+  }
+  c.model_gap_fraction = model_gap(f, c.calibrated_cm_s, p);
+}
+
+}  // namespace
+
+double aicc(double weighted_rss, int m, int p) {
+  const int k = p + 1;  // sigma too
+  if (m - k - 1 < 1 || !(weighted_rss > 0)) return std::numeric_limits<double>::quiet_NaN();
+  return m * std::log(weighted_rss / m) + 2.0 * k + 2.0 * k * (k + 1) / (m - k - 1);
+}
+
+std::vector<double> least_squares_covariance(const std::vector<double>& jacobian, int m, int p,
+                                             const std::vector<int>& n, double s2) {
+  Eigen::MatrixXd j(m, p);
+  for (int r = 0; r < m; ++r)
+    for (int k = 0; k < p; ++k) j(r, k) = jacobian[r * p + k];
+  Eigen::VectorXd w(m);
+  for (int r = 0; r < m; ++r) w(r) = n[r];
+  const Eigen::MatrixXd info = j.transpose() * w.asDiagonal() * j;
+  const Eigen::FullPivLU<Eigen::MatrixXd> lu(info);
+  if (!lu.isInvertible() || lu.rcond() < 1e-12) return {};
+  const Eigen::MatrixXd cov = s2 * lu.inverse();
+  std::vector<double> out(p * p);
+  for (int a = 0; a < p; ++a)
+    for (int b = 0; b < p; ++b) out[a * p + b] = 0.5 * (cov(a, b) + cov(b, a));
+  return out;
+}
+
+void calibrate(const TrialPlan& plan, const FinMeans& data, const std::string& model, int threads,
+               Calibration& c) {
+  ThreadPool pool(resolve_thread_count(threads));
+  Fit f{plan, data, {}, 0, 1, pool};
+  for (std::size_t i = 0; i < data.n.size(); ++i)
+    if (data.n[i] > 0) f.with_data.push_back(i);
+  if (f.with_data.empty()) {
+    c.skipped_because = "no fin has a measured trial";
+    return;
+  }
+  const int m = static_cast<int>(f.with_data.size());
+  if (model == "drag+thrust" && m < 2) {
+    c.skipped_because = "fitting drag and thrust needs measured trials of at least 2 fins";
+    return;
+  }
+  const FinDesign& reference = plan.fins[f.with_data.front()].design;
+  f.drag_before = c.drag_before = reference.body.surge_drag_coefficient;
+  f.thrust_before = c.thrust_before = reference.water.fin_added_mass_coefficient;
+  c.rms_before_cm_s = f.rms([&] {
+    std::vector<double> v;
+    for (const PlannedFin& p : plan.fins) v.push_back(p.predicted_cm_s);
+    return v;
+  }());
+  std::vector<std::vector<std::string>> models{{kDrag}};
+  if (model == "drag+thrust") models = {{kDrag, kThrust}};
+  if (model == "auto" && m >= 5) models.push_back({kDrag, kThrust});  // AICc needs m - p - 2 >= 1
+  c.selection = models.size() > 1 ? "AICc" : "fixed";
+  for (const auto& keys : models) c.candidates.push_back(f.fit(keys));
+  const ModelCandidate& best = *std::min_element(
+      c.candidates.begin(), c.candidates.end(),
+      [](auto& a, auto& b) { return !std::isnan(a.aicc) && (std::isnan(b.aicc) || a.aicc < b.aicc); });
+  c.drag_after = std::exp(best.x[0]);
+  c.thrust_after = best.keys.size() > 1 ? std::exp(best.x[1]) : c.thrust_before;
+  c.calibrated_cm_s = f.speeds(best.keys, best.x);
+  c.rms_after_cm_s = f.rms(c.calibrated_cm_s);
+  record_uncertainty(f, best, c);
+  c.done = true;
+}
+
+}  // namespace finforge
