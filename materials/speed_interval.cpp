@@ -88,8 +88,15 @@ SpeedInterval reduce(const FinDesign& d, const Plan& p, std::span<const Simulati
   s.sd_cm_s =
       std::sqrt(s.coefficients_sd_cm_s * s.coefficients_sd_cm_s + s.modulus_sd_cm_s * s.modulus_sd_cm_s +
                 s.thickness_sd_cm_s * s.thickness_sd_cm_s + s.model_gap_sd_cm_s * s.model_gap_sd_cm_s);
-  s.low_cm_s = s.nominal_cm_s - s.quantile * s.sd_cm_s;
-  s.high_cm_s = s.nominal_cm_s + s.quantile * s.sd_cm_s;
+  // The t quantile is for what the calibration estimated (coefficients, gap); the print's modulus and
+  // thickness spreads are known, so they take the normal's.
+  const double z = two_sided_95_quantile(0);
+  const double half = std::sqrt(
+      s.quantile * s.quantile *
+          (s.coefficients_sd_cm_s * s.coefficients_sd_cm_s + s.model_gap_sd_cm_s * s.model_gap_sd_cm_s) +
+      z * z * (s.modulus_sd_cm_s * s.modulus_sd_cm_s + s.thickness_sd_cm_s * s.thickness_sd_cm_s));
+  s.low_cm_s = s.nominal_cm_s - half;
+  s.high_cm_s = s.nominal_cm_s + half;
   return s;
 }
 
@@ -127,6 +134,14 @@ std::vector<SpeedInterval> predict_speed_intervals(const MaterialDatabase& db,
     at += plans[i].size();
   }
   return out;
+}
+
+SpeedInterval predict_speed_interval(const MaterialDatabase& db, const FinDesign& design) {
+  std::vector<FinDesign> all;
+  const Plan p = variants(db, design, all);
+  std::vector<SimulationResult> results;
+  for (const FinDesign& d : all) results.push_back(simulate(make_model(d)));
+  return reduce(design, p, results);
 }
 
 SpeedInterval predict_speed_interval(const MaterialDatabase& db, const FinDesign& design, ThreadPool& pool) {

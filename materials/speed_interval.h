@@ -4,7 +4,8 @@
 //   - the calibrated coefficients (design.calibration: their log covariance, a t quantile on its dof),
 //   - the bound material's modulus range (a uniform spread of the print's true modulus over it),
 //   - the printer's thickness error (uniform over printed minus nominal),
-// plus the calibration's model gap (a fin's true speed about the calibrated model, as a fraction).
+// plus the calibration's model gap (a fin's true speed about the calibrated model, as a fraction). The
+// half-width: sqrt(t^2 (coefficients^2 + gap^2) + z^2 (modulus^2 + thickness^2)), t on the calibration's dof.
 // An uncalibrated design without a material has a zero-width interval.
 #pragma once
 
@@ -23,7 +24,7 @@ struct SpeedInterval {
   double nominal_cm_s = 0, low_cm_s = 0, high_cm_s = 0, sd_cm_s = 0;
   double coefficients_sd_cm_s = 0, modulus_sd_cm_s = 0, thickness_sd_cm_s = 0, model_gap_sd_cm_s = 0;
   std::vector<double> gradient_cm_s;  // d speed / d ln(coefficient), one per calibration coefficient
-  double quantile = 1.96;             // the half-width in sds: t(0.975, dof), or the normal's
+  double quantile = 1.96;  // t(0.975, dof) on the calibration's parts (the normal's on the print's spreads)
   int simulations = 0;
 };
 
@@ -33,6 +34,8 @@ constexpr double kCoefficientLogStep = 0.05;
 std::vector<SpeedInterval> predict_speed_intervals(const MaterialDatabase& db,
                                                    std::span<const FinDesign> designs, ThreadPool& pool);
 SpeedInterval predict_speed_interval(const MaterialDatabase& db, const FinDesign& design, ThreadPool& pool);
+// The same, simulated on this thread (inside a job that is already one of many in parallel).
+SpeedInterval predict_speed_interval(const MaterialDatabase& db, const FinDesign& design);
 
 // {"nominal", "low", "high", "sd", "sd_coefficients", "sd_modulus", "sd_thickness", "sd_model_gap"} in
 // cm/s, "quantile", "valid", "simulations".

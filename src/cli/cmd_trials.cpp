@@ -3,13 +3,18 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <map>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 #include "cli/cli_common.h"
 #include "cli/commands.h"
 #include "core/json_reader.h"
 #include "core/units.h"
+#include "sim/design_io.h"
+#include "trials/next_fins.h"
+#include "trials/simulated_lab.h"
 #include "trials/trial_analysis.h"
 #include "trials/trial_statistics.h"
 
@@ -23,6 +28,14 @@ struct TrialsArgs {
   std::string plan_file, sheet_file, analysis_out;
   bool no_calibration = false, fit_thrust = false, open = false;
   std::string coefficients = "drag";
+  // next
+  std::string calibrated_file, resins, thicknesses;
+  std::vector<std::string> candidate_files;
+  int fins = 3;
+  bool random = false;
+  // lab
+  int labs = 1, rounds = 2;
+  std::string arms = "both";
   int threads = 0;
 };
 
@@ -85,7 +98,9 @@ void print_uncertainty(const Calibration& c) {
   for (const auto& k : c.coefficients)
     std::cout << "  " << k.key << " = " << std::setprecision(4) << k.after << ", 95 % interval " << k.ci95_low
               << " .. " << k.ci95_high << " (log sd " << k.log_sd << ")\n";
-  if (c.coefficients.size() == 2) std::cout << "  correlation of the two: " << c.correlation << '\n';
+  if (c.coefficients.size() >= 2)
+    std::cout << "  most correlated: " << c.correlated[0] << " and " << c.correlated[1] << ", "
+              << c.correlation << '\n';
   for (const auto& m : c.candidates)
     if (c.selection == "AICc") {
       std::cout << "  AICc of";
@@ -153,6 +168,142 @@ int run_analyze(const TrialsArgs& a) {
   return 0;
 }
 
+std::vector<std::string> split_list(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream s(text);
+  for (std::string item; std::getline(s, item, ',');)
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+NextOptions next_options(const TrialsArgs& a) {
+  NextOptions o;
+  o.fins = a.fins;
+  o.resins = split_list(a.resins);
+  for (const auto& t : split_list(a.thicknesses))
+    o.thicknesses_m.push_back(parse_quantity(t, Dimension::kLength, "--thicknesses"));
+  o.replicates = parse_integer(a.replicates, "--replicates");
+  o.trial_sd_cm_s = parse_quantity(a.sd, Dimension::kSpeed, "--sd") * 100.0;
+  if (!(o.trial_sd_cm_s > 0)) throw InputError("--sd: " + a.sd + " is not positive (expected > 0)");
+  o.random = a.random;
+  o.seed = static_cast<std::uint64_t>(parse_integer(a.seed, "--seed"));
+  o.threads = a.threads;
+  return o;
+}
+
+int run_next(const TrialsArgs& a) {
+  check_output_path(a.out, "--out");
+  const FinDesign calibrated = read_design_file(a.calibrated_file);
+  if (!calibrated.calibration)
+    throw InputError(a.calibrated_file +
+                     ": calibration: missing (expected the calibrated.json of trials analyze)");
+  const NextOptions o = next_options(a);
+  const MaterialDatabase& db = default_material_database();
+  std::vector<NextCandidate> candidates;
+  if (a.candidate_files.empty()) {
+    candidates = printable_candidates(db, calibrated, o);
+  } else {
+    std::vector<FinDesign> designs;
+    std::vector<std::string> names;
+    for (const auto& f : a.candidate_files) {
+      designs.push_back(read_design_file(f));
+      names.push_back(std::filesystem::path(f).stem().string() + "_" + std::to_string(names.size() + 1));
+    }
+    candidates = given_candidates(calibrated, designs, names);
+  }
+  const NextChoice choice = choose_next_fins(db, calibrated, candidates, o);
+  TrialPlanDef def;
+  def.replicates = o.replicates;
+  def.seed = o.seed;
+  def.assumed_sd_m_s = o.trial_sd_cm_s / 100.0;
+  def.threads = a.threads;
+  def.blind = !a.open;
+  write_next_fins(choice, def, db, a.out);
+  std::cout << choice.candidates.size() << " candidates; " << choice.criterion << ":\n";
+  for (std::size_t i = 0; i < choice.picks.size(); ++i) {
+    const NextCandidate& c = choice.candidates[choice.picks[i]];
+    std::cout << "  " << i + 1 << ". " << std::left << std::setw(24) << c.name << std::fixed
+              << std::setprecision(2) << c.interval.nominal_cm_s << " cm/s (95 % " << c.interval.low_cm_s
+              << " .. " << c.interval.high_cm_s << ")"
+              << (choice.picks[i] == choice.optimum ? "  predicted optimum" : "") << std::defaultfloat
+              << '\n';
+  }
+  std::cout << "wrote " << a.out << "/{next.json,designs/,plan.json,plan.csv,sheet.html"
+            << (def.blind ? ",key.html" : "") << "}\n";
+  return 0;
+}
+
+void print_lab(const std::string& arm, std::uint64_t seed, const LabResult& r) {
+  for (std::size_t i = 0; i < r.rounds.size(); ++i) {
+    const LabRound& x = r.rounds[i];
+    std::cout << std::left << std::setw(8) << arm << std::setw(6) << seed << std::setw(7) << i << std::setw(6)
+              << x.fins_measured << std::setw(22) << x.best << std::fixed << std::setprecision(2)
+              << std::setw(22)
+              << (std::to_string(x.predicted_cm_s).substr(0, 5) + " (" +
+                  std::to_string(x.low_cm_s).substr(0, 5) + " .. " +
+                  std::to_string(x.high_cm_s).substr(0, 5) + ")")
+              << std::setw(8) << x.true_cm_s << std::setw(8) << 100 * x.error_fraction() << std::setw(7)
+              << x.true_print_cm_s << std::setw(8) << (x.covers() ? "yes" : "NO");
+    for (const auto& k : x.coefficients)
+      std::cout << (k == "surge_drag_coefficient"       ? "drag "
+                    : k == "fin_added_mass_coefficient" ? "thrust "
+                                                        : "damping ");
+    std::cout << std::defaultfloat << '\n';
+  }
+}
+
+int run_lab(const TrialsArgs& a) {
+  if (a.labs < 1 || a.labs > 1000)
+    throw InputError("--labs: " + std::to_string(a.labs) + " is out of range (expected 1 .. 1000)");
+  if (a.arms != "both" && a.arms != "next" && a.arms != "random")
+    throw InputError("--arms: '" + a.arms + "' is not known (expected both, next or random)");
+  LabOptions o;
+  o.rounds = a.rounds;
+  o.fins_per_round = a.fins;
+  o.replicates = parse_integer(a.replicates, "--replicates");
+  o.threads = a.threads;
+  const auto first = static_cast<std::uint64_t>(parse_integer(a.seed, "--seed"));
+  std::cout << "arm     seed  round  fins  predicted best        predicted cm/s (95 %)  true    error %  "
+               "print  covers  fitted\n";
+  nlohmann::json all = nlohmann::json::array();
+  std::optional<FinDesign> first_model;
+  std::map<std::string, std::vector<double>> final_error;
+  std::map<std::string, std::pair<int, int>> best_cover, coverage;
+  for (int lab = 0; lab < a.labs; ++lab)
+    for (const std::string arm : {"next", "random"}) {
+      if (a.arms != "both" && a.arms != arm) continue;
+      o.seed = first + static_cast<std::uint64_t>(lab);
+      o.random = arm == "random";
+      const LabResult r = run_simulated_lab(o, default_material_database());
+      print_lab(arm, o.seed, r);
+      all.push_back(lab_to_json(o, r));
+      if (!first_model) first_model = r.final_model;
+      final_error[arm].push_back(r.rounds.back().error_fraction());
+      best_cover[arm].first += r.rounds.back().covers() ? 1 : 0;
+      ++best_cover[arm].second;
+      coverage[arm].first += r.covered;
+      coverage[arm].second += r.intervals;
+    }
+  for (const auto& [arm, errors] : final_error) {
+    std::vector<double> e = errors;
+    std::sort(e.begin(), e.end());
+    std::cout << arm << ": final predicted-best error median " << std::setprecision(3)
+              << 100 * e[e.size() / 2] << " %, max " << 100 * e.back()
+              << " %; its interval covered the truth in " << best_cover[arm].first << "/"
+              << best_cover[arm].second << " labs; all candidates' 95 % intervals covered "
+              << coverage[arm].first << "/" << coverage[arm].second << " ("
+              << 100.0 * coverage[arm].first / std::max(1, coverage[arm].second) << " %)\n";
+  }
+  if (a.out != "trials") {
+    std::filesystem::create_directories(a.out);
+    write_file_atomically((std::filesystem::path(a.out) / "lab.json").string(), all.dump(2) + "\n");
+    write_design_file((std::filesystem::path(a.out) / "calibrated.json").string(), *first_model);
+    std::cout << "wrote " << a.out << "/lab.json and " << a.out
+              << "/calibrated.json (the first lab's last calibration)\n";
+  }
+  return 0;
+}
+
 }  // namespace
 
 void register_trials(CLI::App& app, int& status) {
@@ -172,6 +323,40 @@ void register_trials(CLI::App& app, int& status) {
   plan->add_flag("--open", a->open,
                  "the open sheet (fin names and predictions on it), for pilots; default: blind, by code");
   plan->callback([a, &status] { status = guarded([&] { return run_plan(*a); }); });
+
+  CLI::App* next = c->add_subcommand("next",
+                                     "Which fins to print next: the predicted optimum, then those that most "
+                                     "shrink the calibration's uncertainty.");
+  next->add_option("calibrated", a->calibrated_file, "the calibrated.json of trials analyze")->required();
+  next->add_option("--fins", a->fins, "how many fins to pick, 1 .. 50 [default: 3]");
+  next->add_option(
+      "--candidates", a->candidate_files,
+      "design files to choose from [default: every material of the resin pair at each thickness]");
+  next->add_option("--resins", a->resins,
+                   "the loaded resin pair, A,B [default: the calibrated fin's and the tab's]");
+  next->add_option("--thicknesses", a->thicknesses,
+                   "candidate thicknesses, e.g. 1mm,1.5mm,2mm [default: those]");
+  next->add_option("--replicates", a->replicates, "trials per picked fin [default: 5]");
+  next->add_option("--sd", a->sd, "assumed trial-to-trial sd [default: 0.3cm/s]");
+  next->add_flag("--random", a->random, "pick at random instead (a baseline)");
+  next->add_option("--seed", a->seed, "seed of the plan's order (and of --random) [default: 1]");
+  next->add_flag("--open", a->open, "the open sheet instead of the blind one");
+  next->add_option("--out", a->out, "output folder [default: trials]");
+  next->add_option("--threads", a->threads, "worker threads [default: all cores]");
+  next->callback([a, &status] { status = guarded([&] { return run_next(*a); }); });
+
+  CLI::App* lab = c->add_subcommand("lab",
+                                    "A simulated lab: a hidden true robot, the six paper fins, then rounds "
+                                    "of trials next (or random picks).");
+  lab->add_option("--labs", a->labs, "labs (seeds SEED, SEED + 1, ...), 1 .. 1000 [default: 1]");
+  lab->add_option("--rounds", a->rounds, "trials next rounds after the six fins, 0 .. 5 [default: 2]");
+  lab->add_option("--fins", a->fins, "fins per round, 1 .. 10 [default: 3]");
+  lab->add_option("--replicates", a->replicates, "trials per fin [default: 5]");
+  lab->add_option("--arms", a->arms, "next, random or both (the same seeds) [default: both]");
+  lab->add_option("--seed", a->seed, "first lab's seed [default: 1]");
+  lab->add_option("--out", a->out, "folder for lab.json [default: none]");
+  lab->add_option("--threads", a->threads, "worker threads [default: all cores]");
+  lab->callback([a, &status] { status = guarded([&] { return run_lab(*a); }); });
 
   CLI::App* power =
       c->add_subcommand("power", "Trials per fin to detect a speed difference (t test, power 0.8).");

@@ -12,6 +12,7 @@
 #include "evolve/field_errors.h"
 #include "evolve/graded_genome.h"
 #include "materials/material_database.h"
+#include "materials/speed_interval.h"
 #include "sim/design_io.h"
 #include "sim/simulation.h"
 
@@ -186,9 +187,11 @@ ExperimentDef experiment_from_json(const nlohmann::json& document, const std::st
       throw InputError(r.field("seed") + ": " + std::to_string(seed) + " is out of range (expected >= 0)");
     e.seed = static_cast<std::uint64_t>(seed);
   }
-  read_choice<FitnessKind>(
-      r, "fitness", {{"mean_speed", FitnessKind::kMeanSpeed}, {"steady_speed", FitnessKind::kSteadySpeed}},
-      "mean_speed or steady_speed", e.fitness);
+  read_choice<FitnessKind>(r, "fitness",
+                           {{"mean_speed", FitnessKind::kMeanSpeed},
+                            {"steady_speed", FitnessKind::kSteadySpeed},
+                            {"speed_lower_bound", FitnessKind::kSpeedLowerBound}},
+                           "mean_speed, steady_speed or speed_lower_bound", e.fitness);
   read_genes(r, e);
   r.number("fixed_area_cm2", e.fixed_area_m2, 1e-4);
   read_printable(r, e);
@@ -213,7 +216,9 @@ nlohmann::json experiment_to_json(const ExperimentDef& e) {
   j["runs"] = e.runs;
   j["seed"] = e.seed;
   write_algorithm_settings(e, j);
-  j["fitness"] = e.fitness == FitnessKind::kMeanSpeed ? "mean_speed" : "steady_speed";
+  j["fitness"] = e.fitness == FitnessKind::kMeanSpeed     ? "mean_speed"
+                 : e.fitness == FitnessKind::kSteadySpeed ? "steady_speed"
+                                                          : "speed_lower_bound";
   j["genes"] = nlohmann::json::array();
   for (const auto& g : e.genes)
     j["genes"].push_back(
@@ -308,6 +313,13 @@ double worst_case_speed_cm_s(const ExperimentDef& e, const Genes& genes, const F
   return worst * 100.0;
 }
 
+// The low end of the design's 95 % steady-speed interval, cm/s; NaN when a variant diverges. Run serially:
+// the evaluation is already one job of the batch evaluator's threads.
+double speed_lower_bound_cm_s(const FinDesign& design) {
+  const SpeedInterval s = predict_speed_interval(default_material_database(), design);
+  return s.valid ? s.low_cm_s : std::nan("");
+}
+
 }  // namespace
 
 Evaluation FinProblem::evaluate(const Genes& genes) const {
@@ -320,6 +332,10 @@ Evaluation FinProblem::evaluate(const Genes& genes) const {
   const SimulationResult r = simulate(make_model(design));
   if (!r.valid) return {0.0, false};
   if (experiment_.algorithm != AlgorithmKind::kNsga2) {
+    if (experiment_.fitness == FitnessKind::kSpeedLowerBound) {
+      const double lcb = speed_lower_bound_cm_s(design);
+      return std::isfinite(lcb) ? Evaluation{lcb, true} : Evaluation{0.0, false};
+    }
     const double speed =
         experiment_.fitness == FitnessKind::kMeanSpeed ? r.mean_speed_m_s : r.steady_speed_m_s;
     return {speed * 100.0, true};
@@ -328,7 +344,8 @@ Evaluation FinProblem::evaluate(const Genes& genes) const {
   for (const ObjectiveKind kind : experiment_.objectives) {
     const double value = kind == ObjectiveKind::kWorstCaseSpeed
                              ? worst_case_speed_cm_s(experiment_, genes, design, r)
-                             : objective_value(kind, design, r);
+                         : kind == ObjectiveKind::kSpeedLowerBound ? speed_lower_bound_cm_s(design)
+                                                                   : objective_value(kind, design, r);
     // A fish that does not move forward has no cost of transport: ranked behind every valid design.
     if (!std::isfinite(value) || (kind == ObjectiveKind::kCostOfTransport && !(r.mean_speed_m_s > 0)))
       return {0.0, false};

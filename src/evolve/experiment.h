@@ -42,7 +42,10 @@
 namespace finforge {
 
 enum class AlgorithmKind { kHillClimber, kGenetic, kCmaes, kNsga2 };
-enum class FitnessKind { kMeanSpeed, kSteadySpeed };
+// kSpeedLowerBound: the low end of the steady speed's 95 % interval under the base design's calibration
+// (materials/speed_interval.h: its coefficients' uncertainty and model gap, the bound material's modulus
+// range, the printer's thickness error), so the winner is one the tank is likely to confirm.
+enum class FitnessKind { kMeanSpeed, kSteadySpeed, kSpeedLowerBound };
 
 // A gene, in the units its name carries (GPa for youngs_modulus_gpa, cm for length_cm, ...). The gene
 // "material" is an index into the printable choice, softest first, so a small step is a small change

@@ -12,6 +12,7 @@ const std::vector<ObjectiveInfo>& objective_catalogue() {
       {ObjectiveKind::kCostOfTransport, "cost_of_transport", "cost_of_transport", false},
       {ObjectiveKind::kPeakServoTorque, "peak_servo_torque", "peak_servo_torque_n_m", false},
       {ObjectiveKind::kWorstCaseSpeed, "worst_case_speed", "worst_case_speed_cm_s", true},
+      {ObjectiveKind::kSpeedLowerBound, "speed_lower_bound", "speed_lower_bound_cm_s", true},
   };
   return catalogue;
 }

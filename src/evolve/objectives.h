@@ -18,6 +18,7 @@ enum class ObjectiveKind {
   kCostOfTransport,  // dimensionless, mean power / (fish mass x g x mean speed)
   kPeakServoTorque,  // N m, max |torque| the servo applied
   kWorstCaseSpeed,   // cm/s, the lowest mean speed over the material's modulus range (printable only)
+  kSpeedLowerBound,  // cm/s, the low end of the steady speed's 95 % interval (materials/speed_interval.h)
 };
 
 struct ObjectiveInfo {

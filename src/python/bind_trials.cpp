@@ -10,6 +10,7 @@
 #include "python/bindings.h"
 #include "python/json_convert.h"
 #include "sim/design_io.h"
+#include "trials/next_fins.h"
 #include "trials/trial_analysis.h"
 #include "trials/trial_plan.h"
 #include "trials/trial_statistics.h"
@@ -95,6 +96,50 @@ py::dict analyze(const py::object& plan_object, const py::object& sheet_object, 
   return d;
 }
 
+// trials.next, kept apart for its many options.
+void bind_next(py::module_& m) {
+  m.def(
+      "next",
+      [](const py::object& calibrated, const py::object& out, int fins,
+         const std::vector<std::string>& resins, const std::vector<double>& thicknesses_mm, int replicates,
+         double sd_cm_s, bool random, std::uint64_t seed, int threads) {
+        const FinDesign model = to_design(calibrated, "calibrated");
+        if (!model.calibration)
+          throw InputError(
+              "calibrated: calibration: missing (expected the calibrated.json of trials analyze)");
+        NextOptions o;
+        o.fins = fins;
+        o.resins = resins;
+        for (const double t : thicknesses_mm) o.thicknesses_m.push_back(t * 1e-3);
+        o.replicates = replicates;
+        o.trial_sd_cm_s = sd_cm_s;
+        o.random = random;
+        o.seed = seed;
+        o.threads = threads;
+        const std::string dir = to_path(out, "out");
+        TrialPlanDef def;
+        def.replicates = replicates;
+        def.seed = seed;
+        def.assumed_sd_m_s = sd_cm_s / 100.0;
+        def.threads = threads;
+        validate(def);
+        without_gil([&] {
+          const MaterialDatabase& db = default_material_database();
+          write_next_fins(choose_next_fins(db, model, printable_candidates(db, model, o), o), def, db, dir);
+        });
+        return from_json(read_json_file((fs::path(dir) / "next.json").string()));
+      },
+      py::arg("calibrated"), py::kw_only(), py::arg("out"), py::arg("fins") = 3,
+      py::arg("resins") = std::vector<std::string>{}, py::arg("thicknesses_mm") = std::vector<double>{},
+      py::arg("replicates") = 5, py::arg("sd_cm_s") = 0.3, py::arg("random") = false, py::arg("seed") = 1,
+      py::arg("threads") = 0,
+      R"(Which fins to print next (the CLI's `finforge trials next`): the predicted optimum, then greedy
+D-optimal picks on the calibrated coefficients, from every material of the resin pair (default: the
+calibrated fin's and the tab's) at each thickness (default 1, 1.5, 2 mm). Writes the picks' designs,
+next.json and a blind plan into `out`; returns next.json's contents (every candidate's predicted speed
+with its 95 % interval, sensitivity and pick).)");
+}
+
 }  // namespace
 
 void bind_trials(py::module_& parent) {
@@ -103,7 +148,7 @@ void bind_trials(py::module_& parent) {
   m.def(
       "plan",
       [](const py::object& designs, const py::object& out, int replicates, std::uint64_t seed,
-         double distance_m, double settle_s, double sd_cm_s, int threads) {
+         double distance_m, double settle_s, double sd_cm_s, int threads, bool blind) {
         TrialPlanDef def;
         def.replicates = replicates;
         def.seed = seed;
@@ -111,37 +156,47 @@ void bind_trials(py::module_& parent) {
         def.settle_s = settle_s;
         def.assumed_sd_m_s = sd_cm_s / 100.0;
         def.threads = threads;
+        def.blind = blind;
         return plan(designs, out, def);
       },
       py::arg("designs"), py::kw_only(), py::arg("out"), py::arg("replicates") = 5, py::arg("seed") = 1,
       py::arg("distance_m") = 1.0, py::arg("settle_s") = 20.0, py::arg("sd_cm_s") = 0.3,
-      py::arg("threads") = 0,
+      py::arg("threads") = 0, py::arg("blind") = true,
       R"(A randomised complete block trial plan (the CLI's `finforge trials plan`), written to `out`.
 
 designs: a list of design files or Designs (bound to materials), or a dict name -> design.
 replicates: trials per fin (blocks, 1 .. 100; the paper: 5); seed: the order within blocks;
 distance_m: the timed distance; settle_s: swimming before timing; sd_cm_s: the assumed trial-to-trial
-sd for the power check. Returns plan.json's contents as a dict (fins with predicted speeds, trials),
+sd for the power check. blind: the operator's sheet shows fin codes only (key.html holds the key);
+False: the open sheet. Returns plan.json's contents as a dict (fins with predicted speeds, trials),
 plus warnings.)");
+  bind_next(m);
   m.def("power", &power, py::arg("difference_cm_s"), py::arg("sd_cm_s") = 0.3,
         "Trials per fin to detect a speed difference (cm/s) at sd (cm/s): a two-sided two-sample t test, "
         "alpha 0.05, power 0.8. Returns a dict: replicates_per_fin, power, test.");
   m.def(
       "analyze",
       [](const py::object& plan, const py::object& sheet, const py::object& out, bool calibrate,
-         bool fit_thrust, int threads) {
+         bool fit_thrust, const std::string& coefficients, int threads) {
+        if (coefficients != "drag" && coefficients != "drag+thrust" && coefficients != "auto")
+          throw InputError("coefficients: '" + coefficients +
+                           "' is not known (expected drag, drag+thrust or auto)");
         AnalysisOptions o;
         o.calibrate = calibrate;
         o.fit_thrust = fit_thrust;
+        o.coefficients = coefficients;
         o.threads = threads;
         return analyze(plan, sheet, out, o);
       },
       py::arg("plan"), py::arg("sheet"), py::kw_only(), py::arg("out") = py::none(),
-      py::arg("calibrate") = true, py::arg("fit_thrust") = false, py::arg("threads") = 0,
+      py::arg("calibrate") = true, py::arg("fit_thrust") = false, py::arg("coefficients") = "drag",
+      py::arg("threads") = 0,
       R"(Analyse a filled sheet against its plan (the CLI's `finforge trials analyze`).
 
 plan: plan.json; sheet: the filled plan.csv; out: default analysis/ beside the plan.
-calibrate: fit the body's surge drag to the measured speeds; fit_thrust: also a fin force scale.
+calibrate: fit the body's surge drag to the measured speeds; fit_thrust: also a fin force scale;
+coefficients: 'drag', 'drag+thrust' or 'auto' (AICc). The calibration reports each coefficient's 95 %
+interval, the most correlated pair and the model gap; calibrated.json carries them.
 Returns analysis.json's contents as a dict (per-fin mean, sd, ci95 in cm/s, predictions, Spearman,
 the calibration), plus out.)");
 }

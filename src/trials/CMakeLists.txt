@@ -1,3 +1,5 @@
-# Test-tank trials: statistics, randomised plans and sheets, analysis and calibration.
-add_library(finforge_trials trial_statistics.cpp trial_plan.cpp trial_sheets.cpp trial_analysis.cpp calibration_fit.cpp)
+# Test-tank trials: statistics, randomised plans and sheets, analysis and calibration, choosing the next
+# fins, and the simulated lab.
+add_library(finforge_trials trial_statistics.cpp trial_plan.cpp trial_sheets.cpp trial_analysis.cpp
+            calibration_fit.cpp next_fins.cpp simulated_lab.cpp)
 target_link_libraries(finforge_trials PUBLIC finforge_materials PRIVATE Eigen3::Eigen)

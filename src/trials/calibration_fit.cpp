@@ -23,6 +23,7 @@ struct Fit {
   const FinMeans& data;
   std::vector<std::size_t> with_data;
   double drag_before = 0, thrust_before = 1;
+  FinDesign reference;  // the values before, of every coefficient
   ThreadPool& pool;
 
   // Every fin's steady speed with the keys at exp(x) (the drag and thrust at their values before
@@ -53,10 +54,10 @@ struct Fit {
   }
   ModelCandidate fit(const std::vector<std::string>& keys) const {
     std::vector<double> x0;
-    for (const auto& k : keys) x0.push_back(std::log(k == kDrag ? drag_before : thrust_before));
+    for (const auto& k : keys) x0.push_back(std::log(coefficient(reference, k)));
     NelderMeadOptions o;
     o.initial_step = 0.5;
-    o.max_iterations = keys.size() > 1 ? 120 : 60;
+    o.max_iterations = 60 * static_cast<int>(keys.size());
     ModelCandidate c;
     c.keys = keys;
     c.x = nelder_mead([&](const std::vector<double>& x) { return rms(speeds(keys, x)); }, x0, o).x;
@@ -92,9 +93,11 @@ std::pair<double, int> within_fin_variance(const Fit& f) {
   return {dof > 0 ? within / dof : 0.0, dof};
 }
 
-// sd of a fin's true speed about the fit, beyond what trial noise explains, as a fraction of its speed:
-// the fin means' squared relative residuals less their trial-noise share (the pooled within-fin variance
-// over n_i), averaged over m - p.
+// sd of a fin's true speed about the fit beyond what trial noise explains, as a fraction of its speed: the
+// fin means' squared relative residuals less their trial-noise share (the pooled within-fin variance over
+// n_i), each at least 0, averaged over m - p. It holds whatever the coefficients cannot reach, the
+// measured prints' own modulus and thickness spread included, so a prediction that adds its print's
+// spread again errs on the wide side (the simulated lab measures by how much).
 double model_gap(const Fit& f, const std::vector<double>& fitted, int p) {
   const auto [within, dof] = within_fin_variance(f);
   const int m = static_cast<int>(f.with_data.size());
@@ -102,9 +105,10 @@ double model_gap(const Fit& f, const std::vector<double>& fitted, int p) {
   double excess = 0.0;
   for (const auto i : f.with_data) {
     const double r = f.data.mean_cm_s[i] - fitted[i];
-    if (fitted[i] > 0) excess += (r * r - within / f.data.n[i]) / (fitted[i] * fitted[i]);
+    // Each fin on its own: one fin's large trial spread must not hide another's real misfit.
+    if (fitted[i] > 0) excess += std::max(0.0, r * r - within / f.data.n[i]) / (fitted[i] * fitted[i]);
   }
-  return std::sqrt(std::max(0.0, excess / (m - p)));
+  return std::sqrt(excess / (m - p));
 }
 
 void record_uncertainty(const Fit& f, const ModelCandidate& best, Calibration& c) {
@@ -121,7 +125,7 @@ void record_uncertainty(const Fit& f, const ModelCandidate& best, Calibration& c
   for (int k = 0; k < p; ++k) {
     FittedCoefficient fc;
     fc.key = best.keys[k];
-    fc.before = fc.key == kDrag ? f.drag_before : f.thrust_before;
+    fc.before = coefficient(f.reference, fc.key);
     fc.after = std::exp(best.x[k]);
     fc.log_sd = c.log_covariance.empty() ? std::numeric_limits<double>::infinity()
                                          : std::sqrt(c.log_covariance[k * p + k]);
@@ -134,19 +138,48 @@ void record_uncertainty(const Fit& f, const ModelCandidate& best, Calibration& c
     c.log_covariance.assign(p * p, 0.0);
     for (int k = 0; k < p; ++k) c.log_covariance[k * p + k] = 1.0;  // a factor e: no information
   }
-  if (p == 2) {
-    c.correlation = c.log_covariance[1] / std::sqrt(c.log_covariance[0] * c.log_covariance[3]);
-    if (std::abs(c.correlation) > 0.95) {
-      std::ostringstream w;
-      w << "these fins hardly separate the surge drag from the fin force scale (correlation " << c.correlation
-        << "): their intervals are wide; `trials next` picks fins that separate them";
-      c.warnings.push_back(w.str());
+  // The most correlated pair: the one these fins separate worst.
+  for (int i = 0; i < p; ++i)
+    for (int j = i + 1; j < p; ++j) {
+      const double r =
+          c.log_covariance[i * p + j] / std::sqrt(c.log_covariance[i * p + i] * c.log_covariance[j * p + j]);
+      if (std::abs(r) < std::abs(c.correlation)) continue;
+      c.correlation = r;
+      c.correlated = {best.keys[i], best.keys[j]};
     }
+  if (std::abs(c.correlation) > 0.95) {
+    std::ostringstream w;
+    w << "these fins hardly separate " << c.correlated[0] << " from " << c.correlated[1] << " (correlation "
+      << c.correlation << "): their intervals are wide; `trials next` picks fins that separate them";
+    c.warnings.push_back(w.str());
   }
   c.model_gap_fraction = model_gap(f, c.calibrated_cm_s, p);
 }
 
 }  // namespace
+
+CalibrationDef uncertainty_of(const Calibration& c) {
+  CalibrationDef u;
+  const std::size_t p = c.coefficients.size();
+  for (const auto& k : c.coefficients) u.coefficients.push_back(k.key);
+  u.log_covariance = c.log_covariance;
+  u.model_gap_fraction = std::min(1.0, c.model_gap_fraction);
+  u.residual_dof = c.residual_dof;
+  std::ostringstream m;
+  m << "least-squares covariance of the log coefficients at the Nelder-Mead fit to "
+    << c.calibrated_cm_s.size() << " planned fins' measured mean steady speeds (" << p << " coefficient"
+    << (p > 1 ? "s" : "") << ", selection " << c.selection << "); t quantile on " << c.residual_dof << " dof";
+  u.method = m.str();
+  return u;
+}
+
+FinDesign calibrated(FinDesign d, const Calibration& c) {
+  d.body.surge_drag_coefficient = c.drag_after;
+  d.water.fin_added_mass_coefficient = c.thrust_after;
+  for (const auto& k : c.coefficients) set_coefficient(d, k.key, k.after);
+  d.calibration = uncertainty_of(c);
+  return d;
+}
 
 double aicc(double weighted_rss, int m, int p) {
   const int k = p + 1;  // sigma too
@@ -174,7 +207,7 @@ std::vector<double> least_squares_covariance(const std::vector<double>& jacobian
 void calibrate(const TrialPlan& plan, const FinMeans& data, const std::string& model, int threads,
                Calibration& c) {
   ThreadPool pool(resolve_thread_count(threads));
-  Fit f{plan, data, {}, 0, 1, pool};
+  Fit f{plan, data, {}, 0, 1, {}, pool};
   for (std::size_t i = 0; i < data.n.size(); ++i)
     if (data.n[i] > 0) f.with_data.push_back(i);
   if (f.with_data.empty()) {
@@ -189,6 +222,7 @@ void calibrate(const TrialPlan& plan, const FinMeans& data, const std::string& m
   const FinDesign& reference = plan.fins[f.with_data.front()].design;
   f.drag_before = c.drag_before = reference.body.surge_drag_coefficient;
   f.thrust_before = c.thrust_before = reference.water.fin_added_mass_coefficient;
+  f.reference = reference;
   c.rms_before_cm_s = f.rms([&] {
     std::vector<double> v;
     for (const PlannedFin& p : plan.fins) v.push_back(p.predicted_cm_s);
@@ -196,7 +230,10 @@ void calibrate(const TrialPlan& plan, const FinMeans& data, const std::string& m
   }());
   std::vector<std::vector<std::string>> models{{kDrag}};
   if (model == "drag+thrust") models = {{kDrag, kThrust}};
-  if (model == "auto" && m >= 5) models.push_back({kDrag, kThrust});  // AICc needs m - p - 2 >= 1
+  // At least three fins a coefficient; AICc needs m - p >= 3. The body's yaw damping is not a candidate:
+  // doubling it moves a steady speed by under 1 % (docs/lab-loop.md), so speed trials cannot identify it,
+  // and AICc took it on noise in the simulated lab, with intervals that then covered far too little.
+  if (model == "auto" && m >= 6) models.push_back({kDrag, kThrust});
   c.selection = models.size() > 1 ? "AICc" : "fixed";
   for (const auto& keys : models) c.candidates.push_back(f.fit(keys));
   const ModelCandidate& best = *std::min_element(

@@ -7,8 +7,9 @@
 // N = diag(n_i) and s^2 = sum n_i r_i^2 / (m - p) over the m fins: the scatter of the fin means about the
 // fit, so a model gap between fins widens it as trial noise does. Intervals use t(m - p).
 // Which coefficients: the surge drag alone, the drag and the fin force scale (--fit-thrust), or "auto":
-// the one of those with the smaller AICc (Hurvich & Tsai 1989; k = p + 1 counting sigma), never more than
-// m - 3 coefficients.
+// the one of those with the smaller AICc (Hurvich & Tsai 1989; k = p + 1 counting sigma), with at least
+// three fins a coefficient. (The body's yaw damping is calibratable in a file but no candidate: speed
+// trials cannot identify it; docs/lab-loop.md.)
 #pragma once
 
 #include <string>
@@ -43,8 +44,9 @@ struct Calibration {
   FinDesign calibrated_design;  // the best measured fin with the fitted coefficients and their uncertainty
   // The uncertainty (see above):
   std::vector<FittedCoefficient> coefficients;
-  std::vector<double> log_covariance;  // p x p
-  double correlation = 0;              // of the two logs when p = 2
+  std::vector<double> log_covariance;   // p x p
+  double correlation = 0;               // of the most correlated pair of logs (p >= 2)
+  std::vector<std::string> correlated;  // that pair
   int residual_dof = 0;
   double model_gap_fraction = 0;  // a fin's true speed about the fit beyond trial noise, / speed
   std::string selection;          // "fixed" or "AICc"
@@ -60,6 +62,11 @@ struct FinMeans {
 // `model`: "drag", "drag+thrust" or "auto".
 void calibrate(const TrialPlan& plan, const FinMeans& data, const std::string& model, int threads,
                Calibration& calibration);
+
+// The design-file form of a calibration's uncertainty (sim/calibration.h), and `design` with the fitted
+// coefficients and that uncertainty.
+CalibrationDef uncertainty_of(const Calibration& calibration);
+FinDesign calibrated(FinDesign design, const Calibration& calibration);
 
 // AICc of a fit of p coefficients to m fin means with weighted residual sum `weighted_rss`.
 double aicc(double weighted_rss, int m, int p);

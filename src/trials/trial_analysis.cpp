@@ -85,21 +85,7 @@ void write_calibrated_design(const TrialPlan& plan, const std::vector<FinResult>
   for (std::size_t i = 0; i < fins.size(); ++i)
     if (fins[i].n > 0 && (fins[best].n == 0 || fins[i].mean_cm_s > fins[best].mean_cm_s)) best = i;
   FinDesign& d = c.calibrated_design;
-  d = plan.fins[best].design;
-  d.body.surge_drag_coefficient = c.drag_after;
-  d.water.fin_added_mass_coefficient = c.thrust_after;
-  CalibrationDef u;
-  const std::size_t p = c.coefficients.size();
-  for (const auto& k : c.coefficients) u.coefficients.push_back(k.key);
-  u.log_covariance = c.log_covariance;
-  u.model_gap_fraction = std::min(1.0, c.model_gap_fraction);
-  u.residual_dof = c.residual_dof;
-  std::ostringstream m;
-  m << "least-squares covariance of the log coefficients at the Nelder-Mead fit to "
-    << c.calibrated_cm_s.size() << " planned fins' measured mean steady speeds (" << p << " coefficient"
-    << (p > 1 ? "s" : "") << ", selection " << c.selection << "); t quantile on " << c.residual_dof << " dof";
-  u.method = m.str();
-  d.calibration = u;
+  d = calibrated(plan.fins[best].design, c);
   std::ostringstream text;
   int measured = 0;
   for (const auto& f : fins) measured += f.n > 0 ? 1 : 0;
@@ -126,7 +112,8 @@ nlohmann::json calibration_json(const Calibration& c) {
   j["uncertainty"] = {
       {"method", c.calibrated_design.calibration ? c.calibrated_design.calibration->method : ""},
       {"fitted", fitted},
-      {"correlation", c.coefficients.size() == 2 ? nlohmann::json(c.correlation) : nullptr},
+      {"correlation", c.coefficients.size() >= 2 ? nlohmann::json(c.correlation) : nullptr},
+      {"most_correlated", c.correlated},
       {"residual_dof", c.residual_dof},
       {"model_gap_fraction", c.model_gap_fraction},
       {"selection", c.selection},

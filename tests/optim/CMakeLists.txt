@@ -1,4 +1,5 @@
-finforge_test(optim_tests SOURCES optimizer_test.cpp nelder_mead_test.cpp cmaes_test.cpp nsga2_test.cpp LIBS finforge_optim LABELS "threads")
+finforge_test(optim_tests SOURCES optimizer_test.cpp nelder_mead_test.cpp cmaes_test.cpp nsga2_test.cpp experiment_design_test.cpp
+              LIBS finforge_optim LABELS "threads")
 
 # The reference implementation the CMA-ES is compared with (Debian libpagmo-dev, installed by the setup
 # script); the comparison is skipped, with a message, on a machine without it.

@@ -6,7 +6,7 @@ import random
 import pytest
 
 import finforge
-from conftest import EXAMPLES, cli
+from conftest import EXAMPLES, cli, cli_json
 
 SIX = sorted((EXAMPLES / "trials" / "paper_six_fins").glob("*_*.json"))
 
@@ -65,3 +65,32 @@ def test_analyze_equals_the_cli_and_calibrates(scratch):
     cal = finforge.Design.from_file(scratch / "py" / "calibrated.json")
     assert cal.to_dict()["body"]["surge_drag_coefficient"] < finforge.Design().to_dict()["body"][
         "surge_drag_coefficient"]
+
+
+def test_open_plan_equals_the_cli_open_sheet(scratch):
+    cli("trials", "plan", *SIX, "--out", scratch / "cli", "--open")
+    finforge.trials.plan(SIX, out=scratch / "py", blind=False)
+    for name in ("plan.csv", "sheet.html", "plan.json"):
+        assert (scratch / "py" / name).read_bytes() == (scratch / "cli" / name).read_bytes()
+    assert not (scratch / "py" / "key.html").exists()
+    assert "predicted_speed_cm_s" in (scratch / "py" / "plan.csv").read_text().splitlines()[0]
+
+
+def test_next_equals_the_cli_and_calibration_reports_its_uncertainty(scratch):
+    finforge.trials.plan(SIX, out=scratch / "plan")
+    sheet = fill(scratch / "plan", 1.3, seed=7)
+    a = finforge.trials.analyze(scratch / "plan" / "plan.json", sheet, out=scratch / "a", coefficients="auto")
+    u = a["calibration"]["uncertainty"]
+    assert u["selection"] == "AICc" and len(u["candidates"]) == 2 and u["residual_dof"] >= 4
+    lo, hi = u["fitted"][0]["ci95"]
+    assert lo < u["fitted"][0]["value"] < hi
+    calibrated = scratch / "a" / "calibrated.json"
+    cli("trials", "next", calibrated, "--fins", "2", "--out", scratch / "cli")
+    n = finforge.trials.next(calibrated, out=scratch / "py", fins=2)
+    assert (scratch / "py" / "next.json").read_bytes() == (scratch / "cli" / "next.json").read_bytes()
+    picked = sorted((c for c in n["candidates"] if "pick" in c), key=lambda c: c["pick"])
+    assert len(picked) == 2 and picked[0]["predicted_optimum"]
+    # A calibrated design's simulate carries its interval, as the CLI's.
+    r = finforge.simulate(calibrated)
+    assert r["steady_speed_95_cm_s"]["low"] < r["steady_speed_cm_s"] < r["steady_speed_95_cm_s"]["high"]
+    assert r == cli_json("simulate", calibrated, "--json")

@@ -20,7 +20,10 @@ TEST(LeastSquaresCovariance, StraightLineHasTheTextbookSlopeVariance) {
   const std::vector<double> x{0, 1, 2, 4};
   const std::vector<int> n{1, 2, 3, 1};
   std::vector<double> j;
-  for (const double xi : x) j.insert(j.end(), {1.0, xi});
+  for (const double xi : x) {
+    j.push_back(1.0);
+    j.push_back(xi);
+  }
   const double s2 = 0.25;
   const auto cov = least_squares_covariance(j, 4, 2, n, s2);
   ASSERT_EQ(cov.size(), 4u);
@@ -60,7 +63,8 @@ Lab simulated_lab(double true_drag, double true_thrust, double noise, unsigned s
   std::vector<FinDesign> truth;
   for (const double e_gpa : {0.05, 0.15, 0.4, 0.9, 2.0, 4.0}) {
     PlannedFin f;
-    f.id = "E" + std::to_string(e_gpa);
+    f.id = std::to_string(e_gpa);
+    f.id.insert(0, 1, 'E');
     f.design.fin.youngs_modulus_pa = e_gpa * 1e9;
     f.design.simulation.duration_s = 6.0;
     lab.plan.fins.push_back(f);
@@ -139,8 +143,8 @@ TEST(SpeedInterval, CombinesTheCalibrationTheModulusRangeAndTheThickness) {
   ASSERT_EQ(c.gradient_cm_s.size(), 1u);
   EXPECT_LT(c.gradient_cm_s[0], 0.0);  // more drag, slower
   EXPECT_NEAR(c.coefficients_sd_cm_s, std::abs(c.gradient_cm_s[0]) * 0.2, 1e-12);
-  EXPECT_NEAR(c.quantile, 2.5706, 1e-4);  // t(0.975, 5)
-  EXPECT_NEAR(c.high_cm_s - c.nominal_cm_s, c.quantile * c.sd_cm_s, 1e-12);
+  EXPECT_NEAR(c.quantile, 2.5706, 1e-4);                                     // t(0.975, 5)
+  EXPECT_NEAR(c.high_cm_s - c.nominal_cm_s, c.quantile * c.sd_cm_s, 1e-12);  // only the calibration's part
 
   FinDesign bound = plain;
   bound.fin.material_code = "FLX9895-DM";

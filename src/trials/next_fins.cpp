@@ -1,0 +1,177 @@
+#include "trials/next_fins.h"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <iomanip>
+#include <set>
+#include <sstream>
+
+#include "core/error.h"
+#include "core/json_reader.h"
+#include "core/thread_pool.h"
+#include "materials/material_match.h"
+#include "optim/experiment_design.h"
+#include "optim/optimizer.h"
+#include "sim/calibration.h"
+#include "sim/design_io.h"
+
+namespace finforge {
+namespace {
+
+std::vector<std::string> resin_pair(const MaterialDatabase& db, const FinDesign& d, const NextOptions& o) {
+  if (!o.resins.empty()) {
+    if (o.resins.size() != 2)
+      throw InputError("--resins: " + std::to_string(o.resins.size()) +
+                       " given (expected two base resins, A,B)");
+    for (const auto& r : o.resins) db.at(r, "--resins");
+    std::vector<std::string> pair = o.resins;
+    std::sort(pair.begin(), pair.end());
+    return pair;
+  }
+  if (d.fin.material_code.empty())
+    throw InputError("--resins: missing, and the calibrated design names no material (expected A,B)");
+  std::vector<std::string> pair =
+      resins_needed({&db.at(d.fin.material_code, "fin.material"), &db.at(db.printer().default_tab_material)});
+  if (pair.size() != 2)
+    throw InputError("--resins: the calibrated fin's " + d.fin.material_code + " and the tab's " +
+                     db.printer().default_tab_material + " need " + std::to_string(pair.size()) +
+                     " resins (expected a pair: give --resins A,B)");
+  return pair;
+}
+
+std::string mm(double m) {
+  std::ostringstream s;
+  s << std::setprecision(3) << m * 1e3;
+  return s.str();
+}
+
+}  // namespace
+
+std::vector<NextCandidate> printable_candidates(const MaterialDatabase& db, const FinDesign& d,
+                                                const NextOptions& o) {
+  const std::vector<std::string> pair = resin_pair(db, d, o);
+  const std::vector<double> thicknesses =
+      o.thicknesses_m.empty() ? std::vector<double>{1e-3, 1.5e-3, 2e-3} : o.thicknesses_m;
+  const PrinterProfile& printer = db.printer();
+  for (const double t : thicknesses)
+    if (t < printer.min_feature_m || t > printer.max_thickness_to_height * d.fin.height_m)
+      throw InputError("--thicknesses: " + mm(t) + " mm does not print on a " + mm(d.fin.height_m) +
+                       " mm high fin (expected " + mm(printer.min_feature_m) + " .. " +
+                       mm(printer.max_thickness_to_height * d.fin.height_m) + " mm)");
+  const Material& a = db.at(pair[0]);
+  const Material& b = db.at(pair[1]);
+  std::vector<NextCandidate> out;
+  for (const Material* m : db.printable()) {
+    if (resins_needed({m, &a, &b}) != pair) continue;
+    for (const double t : thicknesses) {
+      NextCandidate c;
+      c.design = with_material(d, *m);
+      c.design.fin.thickness_m = t;
+      c.design.description = "trials next candidate: " + m->code + " at " + mm(t) + " mm";
+      c.name = m->code + "_" + mm(t) + "mm";
+      out.push_back(std::move(c));
+    }
+  }
+  if (out.empty()) throw InputError("--resins: no printable material of " + pair[0] + " + " + pair[1]);
+  return out;
+}
+
+std::vector<NextCandidate> given_candidates(const FinDesign& calibrated,
+                                            const std::vector<FinDesign>& designs,
+                                            const std::vector<std::string>& names) {
+  std::vector<NextCandidate> out;
+  for (std::size_t i = 0; i < designs.size(); ++i) {
+    NextCandidate c{names[i], designs[i], {}};
+    for (const auto& key : calibrated.calibration->coefficients)
+      set_coefficient(c.design, key, coefficient(calibrated, key));
+    c.design.calibration = calibrated.calibration;
+    out.push_back(std::move(c));
+  }
+  return out;
+}
+
+NextChoice choose_next_fins(const MaterialDatabase& db, const FinDesign& calibrated,
+                            std::vector<NextCandidate> candidates, const NextOptions& o) {
+  if (o.fins < 1 || o.fins > 50)
+    throw InputError("--fins: " + std::to_string(o.fins) + " is out of range (expected 1 .. 50)");
+  if (!calibrated.calibration)
+    throw InputError("calibration: missing (expected a design written by trials analyze)");
+  NextChoice choice;
+  ThreadPool pool(resolve_thread_count(o.threads));
+  std::vector<FinDesign> designs;
+  for (const auto& c : candidates) designs.push_back(c.design);
+  const std::vector<SpeedInterval> intervals = predict_speed_intervals(db, designs, pool);
+  for (std::size_t i = 0; i < candidates.size(); ++i) candidates[i].interval = intervals[i];
+  for (std::size_t i = 1; i < candidates.size(); ++i)
+    if (candidates[i].interval.nominal_cm_s > candidates[choice.optimum].interval.nominal_cm_s)
+      choice.optimum = i;
+  const std::size_t count = std::min<std::size_t>(o.fins, candidates.size());
+  if (o.random) {
+    std::vector<std::size_t> order(candidates.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    SeededEngine engine(o.seed);
+    for (std::size_t i = order.size() - 1; i > 0; --i) std::swap(order[i], order[engine.index(i + 1)]);
+    choice.picks.assign(order.begin(), order.begin() + count);
+    choice.log_det_gain.assign(count, 0.0);
+    choice.criterion = "random (seed " + std::to_string(o.seed) + ")";
+  } else {
+    const CalibrationDef& cal = *calibrated.calibration;
+    const std::size_t p = cal.coefficients.size();
+    Eigen::MatrixXd cov(p, p);
+    for (std::size_t i = 0; i < p; ++i)
+      for (std::size_t j = 0; j < p; ++j) cov(i, j) = cal.log_covariance[i * p + j];
+    const Eigen::MatrixXd info = cov.completeOrthogonalDecomposition().pseudoInverse();
+    std::vector<double> prior(p * p);
+    for (std::size_t i = 0; i < p; ++i)
+      for (std::size_t j = 0; j < p; ++j) prior[i * p + j] = info(i, j);
+    std::vector<DesignCandidate> dc;
+    for (const auto& c : candidates) {
+      const SpeedInterval& s = c.interval;
+      const double v = o.trial_sd_cm_s * o.trial_sd_cm_s / o.replicates +
+                       s.model_gap_sd_cm_s * s.model_gap_sd_cm_s + s.modulus_sd_cm_s * s.modulus_sd_cm_s +
+                       s.thickness_sd_cm_s * s.thickness_sd_cm_s;
+      dc.push_back({s.gradient_cm_s, std::max(v, 1e-12)});
+    }
+    const DesignChoice d = greedy_d_optimal(prior, dc, count, {choice.optimum});
+    choice.picks = d.picks;
+    choice.log_det_gain = d.log_det_gain;
+    choice.criterion = "the predicted optimum, then greedy D-optimal on the calibrated log coefficients";
+  }
+  choice.candidates = std::move(candidates);
+  return choice;
+}
+
+TrialPlan write_next_fins(const NextChoice& choice, const TrialPlanDef& def, const MaterialDatabase& db,
+                          const std::string& dir) {
+  const std::filesystem::path d(dir);
+  std::filesystem::create_directories(d / "designs");
+  std::vector<std::string> files;
+  for (const std::size_t k : choice.picks) {
+    files.push_back((d / "designs" / (choice.candidates[k].name + ".json")).string());
+    write_design_file(files.back(), choice.candidates[k].design);
+  }
+  nlohmann::json j{{"criterion", choice.criterion}, {"candidates", nlohmann::json::array()}};
+  for (std::size_t i = 0; i < choice.candidates.size(); ++i) {
+    const NextCandidate& c = choice.candidates[i];
+    nlohmann::json row{{"name", c.name},
+                       {"material", c.design.fin.material_code},
+                       {"thickness_mm", c.design.fin.thickness_m * 1e3},
+                       {"predicted_speed_95_cm_s", speed_interval_to_json(c.interval)},
+                       {"sensitivity_cm_s", c.interval.gradient_cm_s},
+                       {"predicted_optimum", i == choice.optimum}};
+    const auto at = std::find(choice.picks.begin(), choice.picks.end(), i);
+    if (at != choice.picks.end()) {
+      row["pick"] = at - choice.picks.begin() + 1;
+      row["log_det_gain"] = choice.log_det_gain[at - choice.picks.begin()];
+    }
+    j["candidates"].push_back(row);
+  }
+  write_file_atomically((d / "next.json").string(), j.dump(2) + "\n");
+  const TrialPlan plan = make_trial_plan(files, def, db);
+  write_trial_plan(plan, dir);
+  return plan;
+}
+
+}  // namespace finforge

@@ -1,0 +1,69 @@
+// Which fins to print next: from printable candidates, the ones whose tank trials would most reduce the
+// calibrated model's uncertainty where it matters.
+//
+// Candidates: the calibrated design's geometry and gait in every material of one resin pair (what one
+// Connex job can print) at each printable thickness, or given designs. Each gets its predicted speed, its
+// 95 % interval and its sensitivity g to the calibrated log coefficients (materials/speed_interval.h).
+// Criterion, stated: first the predicted optimum (only its own trials remove its model gap and confirm
+// it), then greedy D-optimal picks (optim/experiment_design.h) from the calibration's information
+// Cov^-1, each fin adding g g^T / v with v = sd_trial^2 / replicates + its modulus, thickness and
+// model-gap variances: the fins that most shrink the coefficients' joint uncertainty, which moves both
+// the optimum's speed and its location. `random`: the same number of distinct candidates, at random
+// (the baseline the simulated lab compares with).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "materials/material_database.h"
+#include "materials/speed_interval.h"
+#include "sim/fin_design.h"
+#include "trials/trial_plan.h"
+
+namespace finforge {
+
+struct NextOptions {
+  int fins = 3;                     // how many to pick, 1 .. 50
+  std::vector<std::string> resins;  // the resin pair; empty: the calibrated fin's and the printer's tab resin
+  std::vector<double> thicknesses_m;  // empty: 1, 1.5 and 2 mm (those the printer can make)
+  int replicates = 5;                 // trials per picked fin
+  double trial_sd_cm_s = 0.3;         // assumed trial-to-trial sd
+  bool random = false;
+  std::uint64_t seed = 1;  // random picks only
+  int threads = 0;
+};
+
+struct NextCandidate {
+  std::string name;
+  FinDesign design;
+  SpeedInterval interval;
+};
+
+struct NextChoice {
+  std::vector<NextCandidate> candidates;
+  std::size_t optimum = 0;           // the highest predicted speed
+  std::vector<std::size_t> picks;    // into candidates, in the order chosen
+  std::vector<double> log_det_gain;  // per pick (0 for random picks)
+  std::string criterion;
+};
+
+// The calibrated design in every material of the resin pair at each printable thickness, named
+// "<CODE>_<thickness>mm"; an InputError naming the option when the pair or a thickness cannot print.
+std::vector<NextCandidate> printable_candidates(const MaterialDatabase& db, const FinDesign& calibrated,
+                                                const NextOptions& options);
+// Given designs get the calibration's coefficients and uncertainty (they are predicted on its model).
+std::vector<NextCandidate> given_candidates(const FinDesign& calibrated,
+                                            const std::vector<FinDesign>& designs,
+                                            const std::vector<std::string>& names);
+
+// DIR/designs/<name>.json for each pick, DIR/next.json (every candidate: prediction, interval,
+// sensitivity, whether and in which order it was picked, the criterion), and the picks' trial plan in DIR
+// (trial_plan.h). Returns the plan.
+TrialPlan write_next_fins(const NextChoice& choice, const TrialPlanDef& plan, const MaterialDatabase& db,
+                          const std::string& dir);
+
+NextChoice choose_next_fins(const MaterialDatabase& db, const FinDesign& calibrated,
+                            std::vector<NextCandidate> candidates, const NextOptions& options);
+
+}  // namespace finforge

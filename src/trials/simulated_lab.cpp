@@ -1,0 +1,185 @@
+#include "trials/simulated_lab.h"
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include "core/error.h"
+#include "core/thread_pool.h"
+#include "materials/material_match.h"
+#include "sim/batch.h"
+#include "trials/calibration_fit.h"
+#include "trials/next_fins.h"
+
+namespace finforge {
+namespace {
+
+// The paper's six-material validation set (Clark et al. 2012, Fig. 6): 8 x 2.5 x 0.1 cm.
+const std::vector<std::string> kSixFins{"FLX980",     "FLX9860-DM", "FLX9885-DM",
+                                        "FLX9895-DM", "RGD8530-DM", "RGD835"};
+
+struct Lab {
+  const LabOptions& o;
+  const MaterialDatabase& db;
+  std::mt19937_64 rng;
+  ThreadPool pool;
+  TrialPlan plan;  // every fin printed so far (designs as planned, nominal)
+  FinMeans data;
+  long simulations = 0;
+
+  // The true robot swimming one print of `design` (or the design as drawn).
+  FinDesign print_of(const FinDesign& design, bool as_drawn = false) {
+    FinDesign t = design;
+    const Material* m = db.find(design.fin.material_code);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    if (m != nullptr && m->modulus_pa && !as_drawn)
+      t.fin.youngs_modulus_pa = m->modulus_pa->min + u(rng) * (m->modulus_pa->max - m->modulus_pa->min);
+    const PrinterProfile& p = db.printer();
+    if (!as_drawn)
+      t.fin.thickness_m +=
+          p.thickness_error_min_m + u(rng) * (p.thickness_error_max_m - p.thickness_error_min_m);
+    t.body.surge_drag_coefficient = o.truth.surge_drag_coefficient;
+    t.water.fin_added_mass_coefficient *= o.truth.fin_force_scale;
+    t.body.yaw_drag_coefficient_n_m_s2 *= o.truth.yaw_drag_scale;
+    t.body.mass_kg *= o.truth.body_mass_scale;
+    t.body.yaw_inertia_kg_m2 *= o.truth.body_mass_scale;
+    t.calibration.reset();
+    return t;
+  }
+  std::vector<double> true_speeds(const std::vector<FinDesign>& designs, bool as_drawn = false) {
+    std::vector<FinDesign> prints;
+    for (const auto& d : designs) prints.push_back(print_of(d, as_drawn));
+    const auto r = simulate_all(prints, pool);
+    simulations += static_cast<long>(r.size());
+    std::vector<double> v;
+    for (const auto& x : r) v.push_back(x.valid ? x.steady_speed_m_s * 100.0 : 0.0);
+    return v;
+  }
+  // Prints and swims each design `replicates` times; adds them to the plan and the data.
+  void measure(const std::vector<FinDesign>& designs, const std::vector<std::string>& names) {
+    const std::vector<double> v = true_speeds(designs);
+    std::normal_distribution<double> z;
+    for (std::size_t i = 0; i < designs.size(); ++i) {
+      double sum = 0, ss = 0;
+      for (int k = 0; k < o.replicates; ++k) {
+        const double y = v[i] * (1 + o.truth.trial_noise * z(rng));
+        sum += y, ss += y * y;
+      }
+      const double n = o.replicates;
+      PlannedFin f;
+      f.id = names[i] + "_" + std::to_string(plan.fins.size() + 1);
+      f.design = designs[i];
+      f.design.calibration.reset();
+      plan.fins.push_back(f);
+      data.mean_cm_s.push_back(sum / n);
+      data.sd_cm_s.push_back(n > 1 ? std::sqrt(std::max(0.0, (ss - sum * sum / n) / (n - 1))) : 0.0);
+      data.n.push_back(o.replicates);
+    }
+  }
+};
+
+FinDesign paper_fin(const MaterialDatabase& db, const std::string& code) {
+  FinDesign d;
+  return with_material(d, db.at(code));
+}
+
+}  // namespace
+
+LabResult run_simulated_lab(const LabOptions& o, const MaterialDatabase& db) {
+  if (o.rounds < 0 || o.rounds > 5)
+    throw InputError("--rounds: " + std::to_string(o.rounds) + " is out of range (expected 0 .. 5)");
+  if (o.fins_per_round < 1 || o.fins_per_round > 10)
+    throw InputError("--fins: " + std::to_string(o.fins_per_round) + " is out of range (expected 1 .. 10)");
+  if (o.replicates < 2 || o.replicates > 100)
+    throw InputError("--replicates: " + std::to_string(o.replicates) +
+                     " is out of range (expected 2 .. 100)");
+  Lab lab{o, db, std::mt19937_64(o.seed), ThreadPool(resolve_thread_count(o.threads)), {}, {}, 0};
+  std::vector<FinDesign> six;
+  for (const auto& code : kSixFins) six.push_back(paper_fin(db, code));
+  lab.measure(six, kSixFins);
+  NextOptions next;
+  next.fins = o.fins_per_round;
+  next.resins = {"FLX980", "RGD835"};
+  next.replicates = o.replicates;
+  next.random = o.random;
+  next.threads = o.threads;
+  LabResult result;
+  for (int round = 0; round <= o.rounds; ++round) {
+    Calibration c;
+    calibrate(lab.plan, lab.data, "auto", o.threads, c);
+    if (!c.done) throw std::runtime_error("simulated lab: calibration failed: " + c.skipped_because);
+    const FinDesign model = calibrated(six.front(), c);
+    result.final_model = model;
+    result.final_model.description = "The simulated lab's calibrated paper fin (finforge trials lab, seed " +
+                                     std::to_string(o.seed) + ", after " +
+                                     std::to_string(lab.plan.fins.size()) +
+                                     " printed fins): its coefficients and their uncertainty.";
+    next.seed = o.seed * 1000003ULL + static_cast<std::uint64_t>(round);
+    const NextChoice choice = choose_next_fins(db, model, printable_candidates(db, model, next), next);
+    LabRound r;
+    r.fins_measured = static_cast<int>(lab.plan.fins.size());
+    for (const auto& k : c.coefficients) r.coefficients.push_back(k.key);
+    const NextCandidate& best = choice.candidates[choice.optimum];
+    r.best = best.name;
+    r.predicted_cm_s = best.interval.nominal_cm_s;
+    r.low_cm_s = best.interval.low_cm_s;
+    r.high_cm_s = best.interval.high_cm_s;
+    r.true_cm_s = lab.true_speeds({best.design}, true).front();
+    r.true_print_cm_s = lab.true_speeds({best.design}).front();
+    if (round < o.rounds) {
+      std::vector<FinDesign> picked;
+      for (const auto k : choice.picks) {
+        picked.push_back(choice.candidates[k].design);
+        r.picked.push_back(choice.candidates[k].name);
+      }
+      lab.measure(picked, r.picked);
+    } else {
+      std::vector<FinDesign> all;
+      for (const auto& cand : choice.candidates) all.push_back(cand.design);
+      const std::vector<double> truth = lab.true_speeds(all);
+      for (std::size_t i = 0; i < all.size(); ++i) {
+        const SpeedInterval& s = choice.candidates[i].interval;
+        ++result.intervals;
+        result.checked.push_back(
+            {choice.candidates[i].name, s.low_cm_s, s.nominal_cm_s, s.high_cm_s, truth[i]});
+        result.covered += s.low_cm_s <= truth[i] && truth[i] <= s.high_cm_s ? 1 : 0;
+      }
+    }
+    result.rounds.push_back(r);
+  }
+  result.simulations = lab.simulations;
+  return result;
+}
+
+nlohmann::json lab_to_json(const LabOptions& o, const LabResult& r) {
+  nlohmann::json rounds = nlohmann::json::array();
+  for (const LabRound& x : r.rounds)
+    rounds.push_back({{"fins_measured", x.fins_measured},
+                      {"coefficients", x.coefficients},
+                      {"predicted_best", x.best},
+                      {"predicted_cm_s", x.predicted_cm_s},
+                      {"predicted_95_cm_s", {x.low_cm_s, x.high_cm_s}},
+                      {"true_cm_s", x.true_cm_s},
+                      {"true_print_cm_s", x.true_print_cm_s},
+                      {"error_fraction", x.error_fraction()},
+                      {"covers", x.covers()},
+                      {"picked_next", x.picked}});
+  nlohmann::json checked = nlohmann::json::array();
+  for (const auto& c : r.checked)
+    checked.push_back({{"fin", c.name},
+                       {"predicted_cm_s", c.nominal_cm_s},
+                       {"predicted_95_cm_s", {c.low_cm_s, c.high_cm_s}},
+                       {"true_print_cm_s", c.true_print_cm_s}});
+  return {{"seed", o.seed},
+          {"selection", o.random ? "random" : "trials next"},
+          {"truth",
+           {{"surge_drag_coefficient", o.truth.surge_drag_coefficient},
+            {"fin_force_scale", o.truth.fin_force_scale},
+            {"yaw_drag_scale", o.truth.yaw_drag_scale},
+            {"body_mass_scale", o.truth.body_mass_scale},
+            {"trial_noise", o.truth.trial_noise}}},
+          {"rounds", rounds},
+          {"coverage", {{"intervals", r.intervals}, {"covered", r.covered}, {"checked", checked}}}};
+}
+
+}  // namespace finforge

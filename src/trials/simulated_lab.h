@@ -1,0 +1,68 @@
+// A simulated lab: the whole loop of print, swim, calibrate and choose, against a hidden "true" robot,
+// so that the loop's claims can be measured where the truth is known.
+//
+// The truth is the simulator with a different body and coefficients (LabTruth) and trial noise. Each
+// printed fin is one print: its modulus drawn uniformly over its material's range and its thickness off
+// by a uniform draw over the printer's error. Round 0 prints the paper's six-material set; each later
+// round calibrates on every fin measured so far ("auto": AICc), asks trials next for K fins (or K at
+// random) from the Tango + VeroWhitePlus candidates, and prints and swims them. After each calibration the
+// predicted best candidate's speed and 95 % interval are compared with the true speed of a print of it,
+// and (last round) every candidate's interval with a fresh print's true speed (the coverage).
+#pragma once
+
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "materials/material_database.h"
+#include "sim/fin_design.h"
+
+namespace finforge {
+
+struct LabTruth {
+  double surge_drag_coefficient = 0.20;  // the simulator's default: 0.30
+  double fin_force_scale = 1.25;         // x water.fin_added_mass_coefficient (default 1)
+  double yaw_drag_scale = 2.0;           // x body.yaw_drag_coefficient_n_m_s2: not calibrated
+  double body_mass_scale = 1.1;          // x body mass and yaw inertia (a heavier robot): not calibrated
+  double trial_noise = 0.04;             // relative sd of one timed trial
+};
+
+struct LabOptions {
+  LabTruth truth;
+  int rounds = 2;          // trials next rounds after the six fins, 0 .. 5
+  int fins_per_round = 3;  // 1 .. 10
+  int replicates = 5;      // trials per fin
+  bool random = false;     // choose at random instead of trials next's criterion
+  std::uint64_t seed = 1;  // the lab's draws (prints, noise, random picks)
+  int threads = 0;
+};
+
+struct LabRound {
+  int fins_measured = 0;
+  std::vector<std::string> coefficients;  // fitted
+  std::string best;                       // the predicted best candidate
+  double predicted_cm_s = 0, low_cm_s = 0, high_cm_s = 0;
+  double true_cm_s = 0;        // the true robot with the design as drawn (nominal modulus and thickness)
+  double true_print_cm_s = 0;  // ... with one print of it (what the interval is for)
+  double error_fraction() const { return std::abs(predicted_cm_s - true_cm_s) / true_cm_s; }
+  bool covers() const { return low_cm_s <= true_print_cm_s && true_print_cm_s <= high_cm_s; }
+  std::vector<std::string> picked;  // the fins chosen to print next (none after the last round)
+};
+
+struct LabResult {
+  std::vector<LabRound> rounds;    // 0: after the six fins
+  int intervals = 0, covered = 0;  // last round: every candidate against a fresh print
+  struct Checked {
+    std::string name;
+    double low_cm_s, nominal_cm_s, high_cm_s, true_print_cm_s;
+  };
+  std::vector<Checked> checked;  // those intervals, one by one
+  long simulations = 0;
+  FinDesign final_model;  // the last calibration: the paper fin with its coefficients and uncertainty
+};
+
+LabResult run_simulated_lab(const LabOptions& options, const MaterialDatabase& db);
+nlohmann::json lab_to_json(const LabOptions& options, const LabResult& result);
+
+}  // namespace finforge

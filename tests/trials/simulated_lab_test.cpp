@@ -1,0 +1,35 @@
+// The simulated lab (a hidden true robot): two rounds of trials next bring the predicted best fin within
+// 10 % of the truth with an interval that covers it, and do better than the same number of random fins.
+#include "trials/simulated_lab.h"
+
+#include <gtest/gtest.h>
+
+namespace finforge {
+namespace {
+
+TEST(SimulatedLab, TwoRoundsOfTrialsNextFindTheBestFinWithinTenPercentAndBeatRandomPicks) {
+  double next_error = 0.0, random_error = 0.0;
+  for (const std::uint64_t seed : {1, 2}) {
+    LabOptions o;
+    o.seed = seed;
+    const LabResult next = run_simulated_lab(o, default_material_database());
+    o.random = true;
+    const LabResult random = run_simulated_lab(o, default_material_database());
+    ASSERT_EQ(next.rounds.size(), 3u);
+    EXPECT_EQ(next.rounds.back().fins_measured, 12);
+    const LabRound& last = next.rounds.back();
+    EXPECT_LT(last.error_fraction(), 0.10) << "seed " << seed;
+    EXPECT_TRUE(last.covers()) << last.low_cm_s << " .. " << last.high_cm_s << " vs " << last.true_print_cm_s;
+    EXPECT_LE(last.error_fraction(), next.rounds.front().error_fraction()) << "seed " << seed;
+    // The first picks of a round are the predicted optimum; the six-fin round is the same for both arms.
+    EXPECT_EQ(next.rounds.front().picked.front(), next.rounds.front().best);
+    EXPECT_EQ(next.rounds.front().predicted_cm_s, random.rounds.front().predicted_cm_s);
+    next_error += last.error_fraction();
+    random_error += random.rounds.back().error_fraction();
+    EXPECT_GT(next.intervals, 0);
+  }
+  EXPECT_LT(next_error, random_error);
+}
+
+}  // namespace
+}  // namespace finforge
