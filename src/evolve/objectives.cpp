@@ -40,6 +40,7 @@ double objective_value(ObjectiveKind kind, const FinDesign& design, const Simula
     case ObjectiveKind::kWorstCaseSpeed:
       return r.mean_speed_m_s * 100.0;
     case ObjectiveKind::kSteadySpeed:
+    case ObjectiveKind::kSpeedLowerBound:
       return r.steady_speed_m_s * 100.0;
     case ObjectiveKind::kMeanServoPower:
       return r.mean_servo_power_w;

@@ -36,8 +36,8 @@ std::string objective_names();
 // The fish's mass for the cost of transport: the body plus the fin plate, kg.
 double fish_mass_kg(const FinDesign& design);
 
-// One objective of a simulated design in its own units; the worst-case speed is not computed here
-// (it needs more simulations) and must come from the caller.
+// One objective of a simulated design in its own units; the worst-case speed and the speed's lower
+// bound are not computed here (they need more simulations) and must come from the caller.
 double objective_value(ObjectiveKind kind, const FinDesign& design, const SimulationResult& result);
 
 }  // namespace finforge
