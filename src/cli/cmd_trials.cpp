@@ -125,9 +125,7 @@ int run_analyze(const TrialsArgs& a) {
   AnalysisOptions options;
   options.calibrate = !a.no_calibration;
   options.fit_thrust = a.fit_thrust;
-  if (a.coefficients != "drag" && a.coefficients != "drag+thrust" && a.coefficients != "auto")
-    throw InputError("--coefficients: '" + a.coefficients +
-                     "' is not known (expected drag, drag+thrust or auto)");
+  check_calibration_model(a.coefficients, "--coefficients");
   if (a.fit_thrust && a.coefficients != "drag")
     throw InputError("--fit-thrust: given with --coefficients " + a.coefficients +
                      " (expected one of the two)");

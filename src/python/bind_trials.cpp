@@ -178,9 +178,7 @@ plus warnings.)");
       "analyze",
       [](const py::object& plan, const py::object& sheet, const py::object& out, bool calibrate,
          bool fit_thrust, const std::string& coefficients, int threads) {
-        if (coefficients != "drag" && coefficients != "drag+thrust" && coefficients != "auto")
-          throw InputError("coefficients: '" + coefficients +
-                           "' is not known (expected drag, drag+thrust or auto)");
+        check_calibration_model(coefficients, "coefficients");
         AnalysisOptions o;
         o.calibrate = calibrate;
         o.fit_thrust = fit_thrust;

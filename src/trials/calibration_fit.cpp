@@ -6,6 +6,7 @@
 #include <limits>
 #include <sstream>
 
+#include "core/error.h"
 #include "core/thread_pool.h"
 #include "materials/speed_interval.h"
 #include "optim/nelder_mead.h"
@@ -179,6 +180,11 @@ FinDesign calibrated(FinDesign d, const Calibration& c) {
   for (const auto& k : c.coefficients) set_coefficient(d, k.key, k.after);
   d.calibration = uncertainty_of(c);
   return d;
+}
+
+void check_calibration_model(const std::string& model, const std::string& field) {
+  if (model != "drag" && model != "drag+thrust" && model != "auto")
+    throw InputError(field + ": '" + model + "' is not known (expected drag, drag+thrust or auto)");
 }
 
 double aicc(double weighted_rss, int m, int p) {

@@ -59,7 +59,8 @@ struct FinMeans {
   std::vector<int> n;
 };
 
-// `model`: "drag", "drag+thrust" or "auto".
+// `model`: "drag", "drag+thrust" or "auto"; anything else is an InputError naming `field`.
+void check_calibration_model(const std::string& model, const std::string& field);
 void calibrate(const TrialPlan& plan, const FinMeans& data, const std::string& model, int threads,
                Calibration& calibration);
 

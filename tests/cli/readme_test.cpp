@@ -32,13 +32,15 @@ TEST(Readme, SetUpCommandsAreTheMainJobAndWhatCiRuns) {
   EXPECT_NE(read_text(FINFORGE_SOURCE_DIR "/.ci/run").find(setup[1]), std::string::npos);
 }
 
-TEST(Readme, EveryCommandShownRunsAndSucceeds) {
-  const auto commands = readme_commands("./build/finforge ");
-  ASSERT_GE(commands.size(), 15u);
-  const auto root = scratch_dir("readme");
+// Runs each command in a scratch folder laid out as the repository root (build/finforge, examples/,
+// and `module_dir` as build/python when given); each must exit 0.
+void run_in_scratch(const std::string& name, const std::vector<std::string>& commands,
+                    const std::filesystem::path& module_dir = {}) {
+  const auto root = scratch_dir(name);
   std::filesystem::create_directories(root / "build");
   std::filesystem::create_directories(root / "out");
   std::filesystem::create_symlink(FINFORGE_BINARY, root / "build" / "finforge");
+  if (!module_dir.empty()) std::filesystem::create_directory_symlink(module_dir, root / "build" / "python");
   std::filesystem::create_directory_symlink(FINFORGE_SOURCE_DIR "/examples", root / "examples");
   for (const auto& command : commands) {
     const std::string shell = "cd " + root.string() + " && " + command + " > /dev/null 2> out/last_error.txt";
@@ -48,6 +50,12 @@ TEST(Readme, EveryCommandShownRunsAndSucceeds) {
   }
 }
 
+TEST(Readme, EveryCommandShownRunsAndSucceeds) {
+  const auto commands = readme_commands("./build/finforge ");
+  ASSERT_GE(commands.size(), 15u);
+  run_in_scratch("readme", commands);
+}
+
 // The "From Python" section's commands, against the module built beside the binary (absent from the
 // sanitizer builds, which skip this).
 TEST(Readme, EveryPythonCommandShownRunsAndSucceeds) {
@@ -55,18 +63,7 @@ TEST(Readme, EveryPythonCommandShownRunsAndSucceeds) {
   if (!std::filesystem::exists(module_dir / "finforge")) GTEST_SKIP() << "no Python module in this build";
   const auto commands = readme_commands("PYTHONPATH=$PWD/build/python /usr/bin/python3 ");
   ASSERT_GE(commands.size(), 3u);
-  const auto root = scratch_dir("readme_python");
-  std::filesystem::create_directories(root / "build");
-  std::filesystem::create_directories(root / "out");
-  std::filesystem::create_symlink(FINFORGE_BINARY, root / "build" / "finforge");
-  std::filesystem::create_directory_symlink(module_dir, root / "build" / "python");
-  std::filesystem::create_directory_symlink(FINFORGE_SOURCE_DIR "/examples", root / "examples");
-  for (const auto& command : commands) {
-    const std::string shell = "cd " + root.string() + " && " + command + " > /dev/null 2> out/last_error.txt";
-    const int raw = std::system(shell.c_str());
-    EXPECT_TRUE(WIFEXITED(raw) && WEXITSTATUS(raw) == 0) << command << "\n"
-                                                         << read_text(root / "out" / "last_error.txt");
-  }
+  run_in_scratch("readme_python", commands, module_dir);
 }
 
 }  // namespace
