@@ -60,8 +60,8 @@ if(pybind11_FOUND)
   set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 endif()
 
-# One folder per library, dependencies pointing down only (README, "Layout"):
-# core <- sim <- optim <- materials <- evolve, export, trials <- cluster, pipeline <- cli, python.
+# One folder per library, dependencies pointing down only: each folder's target_link_libraries is the one
+# statement of the layers (scripts/check_habits.py derives them from it and checks the README's chain).
 add_subdirectory(src/core)
 add_subdirectory(src/sim)
 add_subdirectory(src/optim)

@@ -24,7 +24,17 @@ std::string mm(double m, int precision = 4) {
 
 // A fin whose material, span or thickness varies along the chord: one body per band, lofted.
 bool graded(const FinDesign& d) {
-  return is_shaped(d.fin) && !is_uniform(d.fin);
+  return !is_uniform(d.fin);
+}
+
+// A printable material for `field`: in the database and printable on its own.
+const Material& printable_material(const MaterialDatabase& db, const std::string& code,
+                                   const std::string& field, const std::string& hint) {
+  if (code.empty()) throw InputError(field + ": '' names no material (expected a database code" + hint + ")");
+  const Material& m = db.at(code, field);
+  if (!m.printable_alone)
+    throw InputError(field + ": '" + m.code + "' does not print on its own (expected a fin material)");
+  return m;
 }
 
 // What the solids are built from: a uniform fin however written is the plain rectangle.
@@ -75,24 +85,7 @@ void enforce(const std::vector<std::string>& problems, bool force, const std::st
 }
 
 const Material& blade_material(const FinDesign& d, const MaterialDatabase& db, const std::string& fin) {
-  for (std::size_t i = 0; graded(d) && i < d.fin.bands.size(); ++i) {
-    const std::string field = fin + "fin.bands[" + std::to_string(i) + "].material";
-    if (d.fin.bands[i].material_code.empty())
-      throw InputError(field + ": '' names no material (expected a database code for every band)");
-    const Material& m = db.at(d.fin.bands[i].material_code, field);
-    if (!m.printable_alone)
-      throw InputError(field + ": '" + m.code + "' does not print on its own (expected a fin material)");
-  }
-  if (graded(d) && !d.fin.bands.empty()) return db.at(d.fin.bands.front().material_code);
-  if (d.fin.material_code.empty())
-    throw InputError(fin +
-                     "fin.material: '' names no material (expected a database code: bind one with "
-                     "`finforge materials apply`)");
-  const Material& m = db.at(d.fin.material_code, fin + "fin.material");
-  if (!m.printable_alone)
-    throw InputError(fin + "fin.material: '" + m.code +
-                     "' does not print on its own (expected a fin material)");
-  return m;
+  return *blade_materials(db, d, fin).front();
 }
 
 std::string joined(const std::vector<std::string>& codes, const char* separator) {
@@ -104,13 +97,7 @@ std::string joined(const std::vector<std::string>& codes, const char* separator)
 // The materials fin i of a plate is printed in: its blade and (with a tab) the tab's.
 std::vector<const Material*> fin_materials(const FinDesign& d, const Material& tab, bool with_tab,
                                            const MaterialDatabase& db) {
-  std::vector<const Material*> out;
-  if (graded(d) && !d.fin.bands.empty()) {
-    for (std::size_t i = 0; i < d.fin.bands.size(); ++i)
-      out.push_back(&db.at(d.fin.bands[i].material_code, "fin.bands[" + std::to_string(i) + "].material"));
-  } else {
-    out.push_back(&db.at(d.fin.material_code, "fin.material"));
-  }
+  std::vector<const Material*> out = blade_materials(db, d);
   if (with_tab) out.push_back(&tab);
   return out;
 }
@@ -129,7 +116,7 @@ void check_resins(const std::vector<FinDesign>& designs, const Material& tab, co
     const auto alone = resins_needed(fin_materials(designs[i], tab, o.tab.enabled, db));
     if (static_cast<int>(alone.size()) > loaded)
       throw InputError((designs.size() > 1 ? "design " + std::to_string(i + 1) + ": " : std::string()) +
-                       "--tab-material: " + tab.code + " with the blade's " + designs[i].fin.material_code +
+                       "--tab-material: " + tab.code + " with the blade's " + designs[i].fin.material.code +
                        " needs " + std::to_string(alone.size()) + " resins (" + joined(alone, ", ") +
                        "); a " + db.printer().name + " loads " + std::to_string(loaded) +
                        " (expected a tab in one of the blade's own resins)");
@@ -242,11 +229,26 @@ void export_graded_stl(const FinDesign& design, const ExportOptions& o, const Ma
 
 }  // namespace
 
+std::vector<const Material*> blade_materials(const MaterialDatabase& db, const FinDesign& d,
+                                             const std::string& fin) {
+  std::vector<const Material*> out;
+  if (is_graded(d.fin)) {
+    for (std::size_t i = 0; i < d.fin.bands.size(); ++i)
+      out.push_back(&printable_material(db, d.fin.bands[i].material.code,
+                                        fin + "fin.bands[" + std::to_string(i) + "].material",
+                                        " for every band"));
+    return out;
+  }
+  out.push_back(&printable_material(db, d.fin.material.code, fin + "fin.material",
+                                    ": bind one with `finforge materials apply`"));
+  return out;
+}
+
 ExportSummary export_stl(const FinDesign& given, const ExportOptions& o, const MaterialDatabase& db,
                          const std::string& path, bool ascii) {
   ExportSummary summary;
   const FinDesign design = solid_design(given);
-  if (!design.fin.material_code.empty() || graded(design)) blade_material(design, db, "");
+  if (!design.fin.material.code.empty() || graded(design)) blade_material(design, db, "");
   enforce(printability_problems(design, o, db.printer()), o.force, "", summary.warnings);
   if (graded(design)) {
     export_graded_stl(design, o, db, path, ascii, summary);
@@ -256,10 +258,10 @@ ExportSummary export_stl(const FinDesign& given, const ExportOptions& o, const M
   const double tab_length = o.tab.enabled ? o.tab.length_m : 0.0;
   const TriangleMesh solid = translated(united_solid(solids), tab_length, 0.0, 0.0);
   write_stl(path, solid, ascii);
-  summary.bodies.push_back(describe("fin", design.fin.material_code, solid));
+  summary.bodies.push_back(describe("fin", design.fin.material.code, solid));
   summary.warnings.push_back(
       "an STL carries no material: assign " +
-      (design.fin.material_code.empty() ? std::string("one") : design.fin.material_code) +
+      (design.fin.material.code.empty() ? std::string("one") : design.fin.material.code) +
       " to the whole part in the printer's software, or export 3MF for a rigid tab");
   return summary;
 }

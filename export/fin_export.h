@@ -38,6 +38,12 @@ struct ExportSummary {
   std::vector<std::string> bodies;    // "fin1 blade: FLX9885-DM, 2000 mm^3, 80 x 25 x 1 mm"
 };
 
+// Every material the blade is printed in: each band's for a graded fin, else the one bound material. An
+// InputError naming the field (after `fin`, "fin2 ") for a missing code or one that does not print alone.
+// Export, the pipeline and the report all ask this.
+std::vector<const Material*> blade_materials(const MaterialDatabase& db, const FinDesign& design,
+                                             const std::string& fin = "");
+
 // One design as one solid (blade and tab united); units mm.
 ExportSummary export_stl(const FinDesign& design, const ExportOptions& options, const MaterialDatabase& db,
                          const std::string& path, bool ascii);

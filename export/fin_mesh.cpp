@@ -333,10 +333,10 @@ GradedSolids build_graded_solids(const FinDef& fin, const TabDef& tab) {
   const std::vector<FinBand> list = fin.bands.empty() ? std::vector<FinBand>{band_at(fin, 0.0)} : fin.bands;
   for (std::size_t i = 0; i < list.size(); ++i) {
     const bool last = i + 1 == list.size();
-    if (!last && list[i + 1].material_code == list[i].material_code) continue;
+    if (!last && list[i + 1].material.code == list[i].material.code) continue;
     const double end = last ? 1.0 : list[i].end_fraction;
     BandSolid b{loft(stations_between(fin, start, end, y_mid, z_mid)), loft_volume(fin, start, end),
-                list[i].material_code, start, end};
+                list[i].material.code, start, end};
     require_sound(b.mesh, b.volume_m3,
                   "band " + std::to_string(bands.size() + 1) + " (" + b.material_code + ")");
     bands.push_back(std::move(b));

@@ -397,6 +397,7 @@ MaterialDatabase material_database_from_json(const nlohmann::json& materials,
       }
   MaterialDatabase db(std::move(out), std::move(profile));
   db.at(db.printer().default_tab_material, printer_source + ".default_tab_material");
+  db.set_documents({{"materials", materials}, {"printer", printer}});
   return db;
 }
 
@@ -414,6 +415,21 @@ MaterialDatabase read_material_database(const std::string& materials_path, const
 const MaterialDatabase& default_material_database() {
   static const MaterialDatabase db = read_material_database();
   return db;
+}
+
+std::shared_ptr<const MaterialDatabase> shared_default_material_database() {
+  // Not owned: the embedded database lives as long as the program.
+  return std::shared_ptr<const MaterialDatabase>(std::shared_ptr<const MaterialDatabase>{},
+                                                 &default_material_database());
+}
+
+MaterialDatabase material_database_from_documents(const nlohmann::json& documents,
+                                                  const std::string& source) {
+  if (!documents.is_object() || !documents.contains("materials") || !documents.contains("printer"))
+    throw InputError(source +
+                     ": is not a materials database (expected {\"materials\": ..., \"printer\": ...})");
+  return material_database_from_json(documents.at("materials"), source + ": materials",
+                                     documents.at("printer"), source + ": printer");
 }
 
 nlohmann::json material_to_json(const Material& m) {

@@ -4,10 +4,13 @@
 #pragma once
 
 #include <array>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
+
+#include "sim/fin_material.h"
 
 namespace finforge {
 
@@ -83,9 +86,17 @@ struct PrinterProfile {
   std::string default_tab_material = "RGD835";
 };
 
-class MaterialDatabase {
+// What a fin reads of a printable material: its nominal values (the log-midpoint modulus, the mid
+// density, the Poisson ratio and loss factor when known) with the published ranges. The one place a
+// database entry becomes a fin's material.
+FinMaterial fin_material(const Material& material);
+
+class MaterialDatabase : public MaterialCatalogue {
  public:
   MaterialDatabase(std::vector<Material> materials, PrinterProfile printer);
+  // A printable code's fin material (MaterialCatalogue); InputError naming `field` for an unknown code or
+  // one that does not print on its own.
+  FinMaterial fin_material(const std::string& code, const std::string& field) const override;
 
   const std::vector<Material>& materials() const { return materials_; }
   const PrinterProfile& printer() const { return printer_; }
@@ -95,10 +106,15 @@ class MaterialDatabase {
   const Material& at(const std::string& code, const std::string& field = "material") const;
   // Materials with a modulus that print alone, stiffest last (ties by code): what a fin can be made of.
   std::vector<const Material*> printable() const;
+  // The documents it was read from, {"materials": ..., "printer": ...} (null for one built in code): what
+  // an MPI worker is sent, so that every rank resolves codes in the same catalogue.
+  const nlohmann::json& documents() const { return documents_; }
+  void set_documents(nlohmann::json documents) { documents_ = std::move(documents); }
 
  private:
   std::vector<Material> materials_;
   PrinterProfile printer_;
+  nlohmann::json documents_;
 };
 
 // Validates (min <= max, positive values, unique codes, known provenance tags, bases that exist,
@@ -110,8 +126,12 @@ MaterialDatabase material_database_from_json(const nlohmann::json& materials,
 // Empty paths take the embedded files.
 MaterialDatabase read_material_database(const std::string& materials_path = "",
                                         const std::string& printer_path = "");
-// The embedded database, loaded once.
+// The embedded database, loaded once. Only the entry points (the CLI, the Python module, tests) call it;
+// a library is handed a database.
 const MaterialDatabase& default_material_database();
+std::shared_ptr<const MaterialDatabase> shared_default_material_database();
+// From documents() of another database (an MPI worker's copy of rank 0's).
+MaterialDatabase material_database_from_documents(const nlohmann::json& documents, const std::string& source);
 
 // Gent's (1958) Shore A to Young's modulus proxy, Pa: E = 0.0981 (56 + 7.62336 S) / (0.137505 (254 - 2.54 S))
 // MPa. Valid only above ~A40 and divergent towards A100: kept for comparison, not used by the database.

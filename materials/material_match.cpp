@@ -33,7 +33,7 @@ struct Case {
 
 FinDesign design_for(const FinDesign& design, const Material& material, const Case& c) {
   FinDesign d = with_material(design, material);
-  d.fin.youngs_modulus_pa = c.modulus_pa;
+  d.fin.material.youngs_modulus_pa = c.modulus_pa;
   d.fin.thickness_m = c.thickness_m;
   return d;
 }
@@ -103,11 +103,7 @@ double stiffness_matched_thickness(const FinDef& fin, double modulus_pa, double 
 }
 
 FinDesign with_material(FinDesign design, const Material& material) {
-  design.fin.youngs_modulus_pa = material.nominal_modulus_pa();
-  design.fin.density_kg_m3 = material.nominal_density_kg_m3();
-  design.fin.material_code = material.code;
-  design.fin.poisson_ratio = poisson_of(material);
-  design.fin.loss_factor = material.loss_factor ? material.loss_factor->value : 0.0;
+  design.fin.material = fin_material(material);
   return design;
 }
 
@@ -244,6 +240,11 @@ FinDesign bind_material(const MaterialDatabase& db, const FinDesign& design, con
   if (!material.printable_alone || !material.modulus_pa)
     throw InputError("material: '" + material.code +
                      "' is not printable on its own (expected a fin material)");
+  // A graded fin's bands name their own materials: one bound material would be a label beside them.
+  if (is_graded(design.fin))
+    throw InputError("material: '" + material.code + "' bound to a fin of " +
+                     std::to_string(design.fin.bands.size()) +
+                     " bands of its own materials (expected a fin of one material; edit the bands' codes)");
   FinDesign bound = with_material(design, material);
   if (keep_stiffness) {
     const double wanted =
@@ -262,9 +263,9 @@ FinDesign bind_material(const MaterialDatabase& db, const FinDesign& design, con
 
 SpeedRange predict_speed_range(const MaterialDatabase& db, const FinDesign& design,
                                const MatchOptions& options) {
-  const Material& material = db.at(design.fin.material_code, "fin.material");
+  const Material& material = db.at(design.fin.material.code, "fin.material");
   MatchReport report;
-  report.target_modulus_pa = design.fin.youngs_modulus_pa;
+  report.target_modulus_pa = design.fin.material.youngs_modulus_pa;
   MaterialMatch match;
   match.material = &material;
   report.matches.push_back(match);

@@ -35,12 +35,12 @@ Plan variants(const MaterialDatabase& db, const FinDesign& d, std::vector<FinDes
         out.push_back(v);
       }
   }
-  const Material* m = d.fin.material_code.empty() ? nullptr : db.find(d.fin.material_code);
+  const Material* m = d.fin.material.code.empty() ? nullptr : db.find(d.fin.material.code);
   if (m != nullptr && m->modulus_pa && d.fin.bands.empty() && m->modulus_pa->max > m->modulus_pa->min) {
     p.modulus = true;
     for (const double e : {m->modulus_pa->min, m->modulus_pa->max}) {
       FinDesign v = d;
-      v.fin.youngs_modulus_pa = e;
+      v.fin.material.youngs_modulus_pa = e;
       out.push_back(v);
     }
   }

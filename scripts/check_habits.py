@@ -12,20 +12,65 @@ import sys
 MAX_FUNCTION_LINES = 80
 MAX_FILE_LINES = 500
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-# Each folder and the folders it may include from (its own included): the README's Layout.
-LAYERS = {
-    "core": {"core"},
-    "sim": {"core", "sim"},
-    "optim": {"core", "optim"},
-    "materials": {"core", "sim", "optim", "materials"},
-    "evolve": {"core", "sim", "optim", "materials", "evolve"},
-    "export": {"core", "sim", "optim", "materials", "export"},
-    "trials": {"core", "sim", "optim", "materials", "trials"},
-    "cluster": {"core", "sim", "optim", "materials", "evolve", "cluster"},
-    "pipeline": {"core", "sim", "optim", "materials", "evolve", "export", "trials", "pipeline"},
-    "cli": {"core", "sim", "optim", "materials", "evolve", "export", "trials", "cluster", "pipeline", "cli"},
-    "python": {"core", "sim", "optim", "materials", "evolve", "export", "trials", "pipeline", "python"},
-}
+LIBRARY_DIRS = ["src/core", "src/sim", "src/optim", "materials", "src/evolve", "export", "src/trials",
+                "src/cluster", "src/pipeline", "src/cli", "src/python"]
+
+
+def folder_name(d):
+    return os.path.basename(d)
+
+
+def derive_layers():
+    """Each folder and the folders it may include from (its own included), derived from the targets'
+    target_link_libraries in the folders' CMakeLists.txt: the layer chain is stated once, in the build."""
+    target_folder, links = {}, {}
+    for d in LIBRARY_DIRS:
+        path = os.path.join(ROOT, d, "CMakeLists.txt")
+        if not os.path.exists(path):
+            continue
+        text = open(path, encoding="utf-8").read()
+        for m in re.finditer(r"add_(?:library|executable)\((finforge\w*)", text):
+            target_folder[m.group(1)] = folder_name(d)
+        deps = set()
+        for m in re.finditer(r"target_link_libraries\(\s*\w+([^)]*)\)", text):
+            deps |= set(re.findall(r"\b(finforge_\w+)\b", m.group(1)))
+        links[folder_name(d)] = deps
+    direct = {f: {target_folder[t] for t in deps if t in target_folder} for f, deps in links.items()}
+    layers = {}
+    for f in direct:
+        seen, todo = {f}, list(direct[f])
+        while todo:
+            g = todo.pop()
+            if g not in seen:
+                seen.add(g)
+                todo.extend(direct.get(g, ()))
+        layers[f] = seen
+    return layers, direct
+
+
+LAYERS, DIRECT_LINKS = derive_layers()
+
+
+def stated_chain_findings():
+    """The README's Layout line ("core  <-  sim  <-  ...") must agree with the build: every link points from
+    a later group of the chain to an earlier one."""
+    text = open(os.path.join(ROOT, "README.md"), encoding="utf-8").read()
+    m = re.search(r"^    (src/core .*<-.*)$", text, re.M)
+    if not m:
+        return ["README.md: no layer chain line under Layout (expected 'src/core  <-  ...')"]
+    groups = [[folder_name(x.strip().rstrip("/")) for x in g.split(",")] for g in m.group(1).split("<-")]
+    rank = {f: i for i, g in enumerate(groups) for f in g}
+    out = []
+    for f, deps in DIRECT_LINKS.items():
+        if f not in rank:
+            out.append(f"README.md: the layer chain leaves out {f}")
+            continue
+        for g in deps:
+            if rank.get(g, -1) >= rank[f]:
+                out.append(f"README.md: the layer chain puts {g} at or above {f}, which links it")
+    return out
+
+
 SOURCE_DIRS = ["src", "materials", "export"]
 NOT_DEFINITIONS = ("namespace", "struct", "class", "enum", "union", "extern", "#", "}", "//", "template",
                    "using", "static_assert", "typedef", "TEST")
@@ -90,6 +135,7 @@ def main():
             for n, line in enumerate(f, 1):
                 if "facts.md" in line or "../shared" in line:
                     findings.append(f"{os.path.relpath(path, ROOT)}:{n}: points outside the repository")
+    findings += stated_chain_findings()
     for line in findings:
         print(line)
     print(f"check_habits: {len(findings)} finding(s)")

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Runs every `./build/finforge ...` command the README shows (in its order) with a given binary, in a
+# Runs every `./build/finforge ...` command the README and the docs show (in readme_test.cpp's order) with a given binary, in a
 # scratch folder, and prints one digest line per output: stdout, stderr and every file written.
 # Comparing two digests (before and after a change) shows which command's bytes moved:
 #   scripts/output_digest.sh build/finforge /tmp/after > after.txt; diff before.txt after.txt
@@ -20,7 +20,8 @@ while IFS= read -r command; do
   printf '%03d stdout %s  %s\n' "$n" "$(untimed <"$work/out/.stdout" | sha256sum | cut -c1-16)" "$command"
   printf '%03d stderr %s\n' "$n" "$(untimed <"$work/out/.stderr" | sha256sum | cut -c1-16)"
   cp "$work/out/.stdout" "$work/out/.stdout.$n"; cp "$work/out/.stderr" "$work/out/.stderr.$n"
-done < <(sed -n 's/^    \(\.\/build\/finforge .*\)$/\1/p' "$root/README.md")
+done < <(for doc in README.md docs/commands.md docs/cluster.md docs/results.md; do  # readme_test.cpp's list
+           sed -n 's/^    \(\.\/build\/finforge .*\)$/\1/p' "$root/$doc"; done)
 # Files: reports carry timings only in report.html and pipeline_state.json lines; digest them untimed.
 (cd "$work/out" && find . -type f ! -name '.std*' | sort | while read -r f; do
   printf 'file %s %s\n' "$(untimed <"$f" | sha256sum | cut -c1-16)" "$f"

@@ -22,10 +22,20 @@ void add_design_flags(CLI::App& c, DesignFlags& f) {
   c.add_option("--hydro", f.hydro, "segment forces: lumped (the paper) or distributed [default lumped]");
 }
 
-FinDesign resolve_design(const std::string& file, const DesignFlags& f) {
-  FinDesign d = file.empty() ? FinDesign{} : read_design_file(file);
+void add_database_flags(CLI::App& c, DatabaseFlags& f) {
+  c.add_option("--database", f.materials_file, "materials JSON file [default: the embedded PolyJet set]");
+  c.add_option("--printer", f.printer_file, "printer profile JSON file [default: the embedded Connex350]");
+}
+
+std::shared_ptr<const MaterialDatabase> load_database(const DatabaseFlags& f) {
+  if (!f.given()) return shared_default_material_database();
+  return std::make_shared<const MaterialDatabase>(read_material_database(f.materials_file, f.printer_file));
+}
+
+FinDesign resolve_design(const std::string& file, const DesignFlags& f, const MaterialDatabase& db) {
+  FinDesign d = file.empty() ? FinDesign{} : read_design_file(file, &db);
   if (!f.modulus.empty())
-    d.fin.youngs_modulus_pa = parse_quantity(f.modulus, Dimension::kPressure, "--modulus");
+    d.fin.material.youngs_modulus_pa = parse_quantity(f.modulus, Dimension::kPressure, "--modulus");
   if (!f.length.empty()) d.fin.length_m = parse_quantity(f.length, Dimension::kLength, "--length");
   if (!f.height.empty()) d.fin.height_m = parse_quantity(f.height, Dimension::kLength, "--height");
   if (!f.thickness.empty())

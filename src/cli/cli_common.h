@@ -3,8 +3,10 @@
 
 #include <CLI/CLI.hpp>
 #include <functional>
+#include <memory>
 #include <string>
 
+#include "materials/material_database.h"
 #include "sim/fin_design.h"
 
 namespace finforge::cli {
@@ -16,8 +18,19 @@ struct DesignFlags {
 
 void add_design_flags(CLI::App& command, DesignFlags& flags);
 
-// The built-in default design, or the file, with the flags applied on top; validated.
-FinDesign resolve_design(const std::string& design_file, const DesignFlags& flags);
+// --database and --printer: the one materials catalogue a command uses, for every design, genome, match,
+// export and trial it touches. Empty: the embedded Connex350 set.
+struct DatabaseFlags {
+  std::string materials_file, printer_file;
+  bool given() const { return !materials_file.empty() || !printer_file.empty(); }
+};
+void add_database_flags(CLI::App& command, DatabaseFlags& flags);
+std::shared_ptr<const MaterialDatabase> load_database(const DatabaseFlags& flags);
+
+// The built-in default design, or the file (its codes read in `db`), with the flags applied on top;
+// validated.
+FinDesign resolve_design(const std::string& design_file, const DesignFlags& flags,
+                         const MaterialDatabase& db);
 
 // Parses a whole decimal integer, or throws InputError naming `field`.
 int parse_integer(const std::string& text, const std::string& field);

@@ -19,6 +19,7 @@ struct BenchArgs {
   int threads = 0;
   std::string examples = "examples";
   std::string design;  // "": the paper fin
+  DatabaseFlags database;
 };
 
 // Evaluations per second of the paper fin (10 simulated seconds at the default step) on this thread.
@@ -44,14 +45,16 @@ int run_optimizer_bench(const BenchArgs& args) {
   options.seeds = args.seeds;
   options.threads = args.threads;
   options.on_progress = [](const std::string& line) { std::cerr << line << "\n"; };
-  const auto rows = run_optimizer_benchmark(standard_benchmark_problems(args.examples), options);
+  const auto rows = run_optimizer_benchmark(
+      standard_benchmark_problems(args.examples, load_database(args.database)), options);
   std::cout << benchmark_table(rows, options.tolerance);
   return 0;
 }
 
 int run_bench(const BenchArgs& args) {
   if (args.optimizers) return run_optimizer_bench(args);
-  const FinDesign defaults = args.design.empty() ? FinDesign{} : read_design_file(args.design);
+  const FinDesign defaults =
+      args.design.empty() ? FinDesign{} : read_design_file(args.design, load_database(args.database).get());
   std::cout << (args.design.empty() ? std::string("paper fin") : args.design) << ", "
             << defaults.simulation.duration_s
             << " s simulated at dt = " << defaults.simulation.time_step_s * 1000 << " ms, one thread\n";
@@ -78,6 +81,7 @@ void register_bench(CLI::App& app, int& status) {
   c->add_option("--threads", args->threads, "--optimizers: runs in parallel [default 0: all cores]");
   c->add_option("--examples", args->examples,
                 "--optimizers: the folder of the example experiments [default examples]");
+  add_database_flags(*c, args->database);
   c->callback([args, &status] { status = guarded([&] { return run_bench(*args); }); });
 }
 

@@ -25,6 +25,7 @@ struct EvolveArgs {
   int array_task = 0, array_tasks = 1;
   std::string seed;
   bool resume = false, quiet = false;
+  DatabaseFlags database;
 };
 
 void print_progress(const EvolutionProgress& p, bool terminal) {
@@ -51,7 +52,7 @@ std::string where(int threads) {
 }
 
 int run_evolve(const EvolveArgs& a) {
-  ExperimentDef e = read_experiment_file(a.experiment_file);
+  ExperimentDef e = read_experiment_file(a.experiment_file, load_database(a.database));
   // A flag given is used as given (0 or -1 included), and validate() names it when out of range.
   if (a.runs) e.runs = *a.runs;
   if (a.generations) e.generations = *a.generations;
@@ -65,7 +66,7 @@ int run_evolve(const EvolveArgs& a) {
                        "' is not a seed (expected a whole number 0 .. 18446744073709551615)");
     e.seed = seed;
   }
-  if (!a.design_file.empty()) e.design = read_design_file(a.design_file);
+  if (!a.design_file.empty()) e.design = read_design_file(a.design_file, e.database.get());
   validate(e);
   if (a.threads < 0)
     throw InputError("--threads: " + std::to_string(a.threads) + " is out of range (expected >= 0)");
@@ -87,7 +88,7 @@ int run_evolve(const EvolveArgs& a) {
   for (std::size_t i = 0; i < e.genes.size(); ++i)
     std::cout << ' ' << e.genes[i].name << " = " << r.best.best.genes[i];
   const FinDesign best = apply_genes(e, r.best.best.genes);
-  if (e.printable) std::cout << " (" << best.fin.material_code << ")";
+  if (e.printable) std::cout << " (" << best.fin.material.code << ")";
   std::cout << "\n"
             << r.evaluations << " evaluations (" << r.simulations << " simulated) in " << r.wall_s << " s on "
             << where(options.threads) << ": " << r.simulations / std::max(1e-9, r.wall_s)
@@ -117,6 +118,7 @@ void register_evolve(CLI::App& app, int& status) {
   c->add_option("--seed", a->seed, "experiment seed; each run's seed derives from it [default: the file's]");
   c->add_option("--threads", a->threads, "worker threads [default: all cores]");
   c->add_flag("--resume", a->resume, "carry on from DIR/checkpoint.json");
+  add_database_flags(*c, a->database);
   c->add_flag("--quiet", a->quiet, "no progress on stderr");
   c->add_option("--array-task", a->array_task,
                 "job-array task I of --array-tasks: runs I, I + N, ... ($SLURM_ARRAY_TASK_ID) [default 0]");
@@ -127,13 +129,15 @@ void register_evolve(CLI::App& app, int& status) {
 void register_merge(CLI::App& app, int& status) {
   auto dirs = std::make_shared<std::vector<std::string>>();
   auto out = std::make_shared<std::string>();
+  auto database = std::make_shared<DatabaseFlags>();
   CLI::App* c = app.add_subcommand(
       "merge", "Merge a job array's evolve folders into the folder one whole run writes (the same bytes).");
   c->add_option("tasks", *dirs, "the tasks' --out folders")->required();
   c->add_option("--out", *out, "output folder")->required();
-  c->callback([dirs, out, &status] {
+  add_database_flags(*c, *database);
+  c->callback([dirs, out, database, &status] {
     status = guarded([&] {
-      merge_array_runs(*dirs, *out);
+      merge_array_runs(*dirs, *out, load_database(*database));
       std::cout << "merged " << dirs->size() << " task folders into " << *out << "\n";
       return 0;
     });

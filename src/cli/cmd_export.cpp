@@ -40,7 +40,7 @@ int run_export(const ExportArgs& a) {
     parse_holes(a.holes, "--holes", options.tab);
   }
   std::vector<FinDesign> designs;
-  for (const auto& f : a.design_files) designs.push_back(read_design_file(f));
+  for (const auto& f : a.design_files) designs.push_back(read_design_file(f, &db));
   const std::string out =
       !a.out.empty() ? a.out : std::filesystem::path(a.design_files.front()).stem().string() + "." + a.format;
   check_output_path(out, "--out");

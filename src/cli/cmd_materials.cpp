@@ -104,14 +104,14 @@ int run_show(const MaterialsArgs& a) {
 int run_match(MaterialsArgs a) {
   const MaterialDatabase db = load(a);
   std::optional<FinDesign> design;
-  if (!a.design_file.empty()) design = read_design_file(a.design_file);
+  if (!a.design_file.empty()) design = read_design_file(a.design_file, &db);
   double target = 0.0;
   if (a.modulus) {
     target = parse_quantity(*a.modulus, Dimension::kPressure, "--modulus");
     if (!(target > 0))
       throw InputError("--modulus: '" + *a.modulus + "' is not positive (expected a modulus > 0)");
   } else if (design) {
-    target = design->fin.youngs_modulus_pa;
+    target = design->fin.material.youngs_modulus_pa;
   } else {
     throw InputError("--modulus: missing (expected a modulus such as 1.9GPa, or --design FILE)");
   }
@@ -126,7 +126,7 @@ int run_match(MaterialsArgs a) {
   MatchReport report = rank_materials(db, target);
   if (design) {
     FinDesign at_target = *design;
-    at_target.fin.youngs_modulus_pa = target;
+    at_target.fin.material.youngs_modulus_pa = target;
     predict_matches(db, at_target, a.match, report);
   }
   if (report.matches.size() > static_cast<std::size_t>(a.top)) report.matches.resize(a.top);
@@ -164,13 +164,14 @@ int run_match(MaterialsArgs a) {
 int run_apply(const MaterialsArgs& a) {
   check_output_path(a.out, "--out");
   const MaterialDatabase db = load(a);
-  const FinDesign design = read_design_file(a.design_file);
+  const FinDesign design = read_design_file(a.design_file, &db);
   const Material& material = db.at(a.material, "--material");
   const FinDesign bound = bind_material(db, design, material, a.keep_stiffness);
   write_design_file(a.out, bound);
   std::cout << "bound to " << material.code << " (" << material.name << "): E " << std::setprecision(4)
-            << bound.fin.youngs_modulus_pa / 1e6 << " MPa nominal, thickness " << bound.fin.thickness_m * 1e3
-            << " mm, K " << fin_stiffness(bound.fin) << " N m (was " << fin_stiffness(design.fin) << ")\n"
+            << bound.fin.material.youngs_modulus_pa / 1e6 << " MPa nominal, thickness "
+            << bound.fin.thickness_m * 1e3 << " mm, K " << fin_stiffness(bound.fin) << " N m (was "
+            << fin_stiffness(design.fin) << ")\n"
             << "wrote " << a.out << '\n';
   return 0;
 }

@@ -4,6 +4,7 @@
 #include "cli/cli_common.h"
 #include "cli/cluster_link.h"
 #include "cli/commands.h"
+#include "core/error.h"
 #include "pipeline/pipeline.h"
 
 namespace finforge::cli {
@@ -12,11 +13,16 @@ namespace {
 struct RunArgs {
   std::string pipeline_file, out_dir = "finforge_run";
   bool resume = false, quiet = false;
+  DatabaseFlags database;
 };
 
 int run_run(const RunArgs& a) {
-  const PipelineDef pipeline =
-      a.pipeline_file.empty() ? default_pipeline() : read_pipeline_file(a.pipeline_file);
+  const std::shared_ptr<const MaterialDatabase> db = load_database(a.database);
+  PipelineDef pipeline =
+      a.pipeline_file.empty() ? default_pipeline(db) : read_pipeline_file(a.pipeline_file, db);
+  if (a.database.given() && pipeline.source.contains("database"))
+    throw finforge::InputError(
+        "--database: given together with the pipeline file's \"database\" key (expected one)");
   PipelineOptions options;
   options.out_dir = a.out_dir;
   options.resume = a.resume;
@@ -46,6 +52,7 @@ void register_run(CLI::App& app, int& status) {
   c->add_option("--out", a->out_dir, "output folder [default: finforge_run]");
   c->add_flag("--resume", a->resume, "start again at the first stage not done (after a failure or a kill)");
   c->add_flag("--quiet", a->quiet, "no per-generation progress");
+  add_database_flags(*c, a->database);
   c->footer(
       "Exit status: 0 done, 2 bad input (the failing stage is named; earlier outputs are kept), 1 other.");
   c->callback([a, &status] { status = guarded([&] { return run_run(*a); }); });

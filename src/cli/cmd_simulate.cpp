@@ -20,12 +20,14 @@ namespace {
 struct SimulateArgs {
   std::string design_file;
   DesignFlags flags;
+  DatabaseFlags database;
   bool json = false;
   std::string trajectory_file;
 };
 
 int run_simulate(const SimulateArgs& args) {
-  const FinDesign design = resolve_design(args.design_file, args.flags);
+  const std::shared_ptr<const MaterialDatabase> db = load_database(args.database);
+  const FinDesign design = resolve_design(args.design_file, args.flags, *db);
   const FishModel model = make_model(design);
   std::unique_ptr<CsvTrajectoryWriter> writer;
   SimulationOptions options;
@@ -41,7 +43,7 @@ int run_simulate(const SimulateArgs& args) {
   std::optional<SpeedInterval> interval;
   if (design.calibration) {
     ThreadPool pool(resolve_thread_count(0));
-    interval = predict_speed_interval(default_material_database(), design, pool);
+    interval = predict_speed_interval(*db, design, pool);
   }
   if (args.json) {
     nlohmann::json j = result_to_json(r);
@@ -63,6 +65,7 @@ void register_simulate(CLI::App& app, int& status) {
   CLI::App* c = app.add_subcommand("simulate", "Swim one fin design in the ODE simulator; report its speed.");
   c->add_option("design", args->design_file, "design file (JSON); omitted: the built-in paper fin");
   add_design_flags(*c, args->flags);
+  add_database_flags(*c, args->database);
   c->add_flag("--json", args->json, "print one JSON object instead of a summary");
   c->add_option("--trajectory", args->trajectory_file, "write the motion to this CSV file");
   c->footer("Exit status: 0 valid run, 2 bad input, 3 the run diverged (reported, not a crash).");

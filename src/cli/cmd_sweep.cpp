@@ -16,12 +16,13 @@ namespace {
 struct SweepArgs {
   std::string design_file, sweep, out;
   DesignFlags flags;
+  DatabaseFlags database;
   int threads = 0;
 };
 
 int run_sweep(const SweepArgs& a, SweepModel model) {
   if (!a.out.empty()) check_output_path(a.out, "--out");
-  const FinDesign base = resolve_design(a.design_file, a.flags);
+  const FinDesign base = resolve_design(a.design_file, a.flags, *load_database(a.database));
   const ModulusSweep sweep =
       sweep_modulus(base, parse_modulus_range(a.sweep, "--sweep-modulus"), model, a.threads);
   if (!a.out.empty()) {
@@ -38,6 +39,7 @@ int run_sweep(const SweepArgs& a, SweepModel model) {
 void add_common(CLI::App* c, SweepArgs& a) {
   c->add_option("design", a.design_file, "design file (JSON); omitted: the built-in paper fin");
   add_design_flags(*c, a.flags);
+  add_database_flags(*c, a.database);
   c->add_option("--sweep-modulus", a.sweep, "FROM:TO:STEP, e.g. 0.05GPa:5GPa:0.05GPa")->required();
   c->add_option("--out", a.out, "CSV file (a figure is written beside it as .svg); omitted: CSV on stdout");
   c->add_option("--threads", a.threads, "worker threads [default: all cores]");

@@ -26,6 +26,7 @@ struct TrialsArgs {
   std::string replicates = "5", seed = "1", distance = "1m", settle = "20s", sd = "0.3cm/s", out = "trials";
   std::string difference;  // power
   std::string plan_file, sheet_file, analysis_out;
+  DatabaseFlags database;  // plan, analyze, next, lab
   bool no_calibration = false, fit_thrust = false, open = false;
   std::string coefficients = "drag";
   // next
@@ -50,7 +51,7 @@ int run_plan(const TrialsArgs& a) {
   def.assumed_sd_m_s = parse_quantity(a.sd, Dimension::kSpeed, "--sd");
   def.threads = a.threads;
   def.blind = !a.open;
-  const TrialPlan plan = make_trial_plan(a.design_files, def, default_material_database());
+  const TrialPlan plan = make_trial_plan(a.design_files, def, *load_database(a.database));
   write_trial_plan(plan, a.out);
   for (const auto& w : plan.warnings) std::cerr << "warning: " << w << '\n';
   std::cout << std::left << (def.blind ? "code " : "") << std::setw(24) << "fin" << std::setw(14)
@@ -61,7 +62,7 @@ int run_plan(const TrialsArgs& a) {
     range << std::fixed << std::setprecision(2) << f.predicted_cm_s << " (" << f.predicted_min_cm_s << " .. "
           << f.predicted_max_cm_s << ")";
     if (def.blind) std::cout << std::setw(5) << f.code;
-    std::cout << std::setw(24) << f.id << std::setw(14) << f.design.fin.material_code << std::setw(25)
+    std::cout << std::setw(24) << f.id << std::setw(14) << f.design.fin.material.code << std::setw(25)
               << range.str() << std::setprecision(3) << f.expected_time_s << '\n';
   }
   std::cout << plan.trials.size() << " trials in " << def.replicates << " randomised blocks; wrote " << a.out
@@ -113,7 +114,8 @@ void print_uncertainty(const Calibration& c) {
 }
 
 int run_analyze(const TrialsArgs& a) {
-  const TrialPlan plan = plan_from_json(read_json_file(a.plan_file), a.plan_file);
+  const std::shared_ptr<const MaterialDatabase> db = load_database(a.database);
+  const TrialPlan plan = plan_from_json(read_json_file(a.plan_file), a.plan_file, db.get());
   const std::string text = [&] {
     std::ifstream in(a.sheet_file, std::ios::binary);
     if (!in) throw InputError(a.sheet_file + ": cannot be read (expected the filled plan.csv)");
@@ -191,12 +193,13 @@ NextOptions next_options(const TrialsArgs& a) {
 
 int run_next(const TrialsArgs& a) {
   check_output_path(a.out, "--out");
-  const FinDesign calibrated = read_design_file(a.calibrated_file);
+  const std::shared_ptr<const MaterialDatabase> database = load_database(a.database);
+  const MaterialDatabase& db = *database;
+  const FinDesign calibrated = read_design_file(a.calibrated_file, &db);
   if (!calibrated.calibration)
     throw InputError(a.calibrated_file +
                      ": calibration: missing (expected the calibrated.json of trials analyze)");
   const NextOptions o = next_options(a);
-  const MaterialDatabase& db = default_material_database();
   std::vector<NextCandidate> candidates;
   if (a.candidate_files.empty()) {
     candidates = printable_candidates(db, calibrated, o);
@@ -204,7 +207,7 @@ int run_next(const TrialsArgs& a) {
     std::vector<FinDesign> designs;
     std::vector<std::string> names;
     for (const auto& f : a.candidate_files) {
-      designs.push_back(read_design_file(f));
+      designs.push_back(read_design_file(f, &db));
       names.push_back(std::filesystem::path(f).stem().string() + "_" + std::to_string(names.size() + 1));
     }
     candidates = given_candidates(calibrated, designs, names);
@@ -272,7 +275,7 @@ int run_lab(const TrialsArgs& a) {
       if (a.arms != "both" && a.arms != arm) continue;
       o.seed = first + static_cast<std::uint64_t>(lab);
       o.random = arm == "random";
-      const LabResult r = run_simulated_lab(o, default_material_database());
+      const LabResult r = run_simulated_lab(o, *load_database(a.database));
       print_lab(arm, o.seed, r);
       all.push_back(lab_to_json(o, r));
       if (!first_model) first_model = r.final_model;
@@ -320,6 +323,7 @@ void register_trials(CLI::App& app, int& status) {
   plan->add_option("--threads", a->threads, "worker threads [default: all cores]");
   plan->add_flag("--open", a->open,
                  "the open sheet (fin names and predictions on it), for pilots; default: blind, by code");
+  add_database_flags(*plan, a->database);
   plan->callback([a, &status] { status = guarded([&] { return run_plan(*a); }); });
 
   CLI::App* next = c->add_subcommand("next",
@@ -341,6 +345,7 @@ void register_trials(CLI::App& app, int& status) {
   next->add_flag("--open", a->open, "the open sheet instead of the blind one");
   next->add_option("--out", a->out, "output folder [default: trials]");
   next->add_option("--threads", a->threads, "worker threads [default: all cores]");
+  add_database_flags(*next, a->database);
   next->callback([a, &status] { status = guarded([&] { return run_next(*a); }); });
 
   CLI::App* lab = c->add_subcommand("lab",
@@ -354,6 +359,7 @@ void register_trials(CLI::App& app, int& status) {
   lab->add_option("--seed", a->seed, "first lab's seed [default: 1]");
   lab->add_option("--out", a->out, "folder for lab.json [default: none]");
   lab->add_option("--threads", a->threads, "worker threads [default: all cores]");
+  add_database_flags(*lab, a->database);
   lab->callback([a, &status] { status = guarded([&] { return run_lab(*a); }); });
 
   CLI::App* power =
@@ -374,6 +380,7 @@ void register_trials(CLI::App& app, int& status) {
       "--coefficients", a->coefficients,
       "what to fit: drag, drag+thrust (= --fit-thrust) or auto (the smaller AICc) [default: drag]");
   analyze->add_option("--threads", a->threads, "worker threads [default: all cores]");
+  add_database_flags(*analyze, a->database);
   analyze->callback([a, &status] { status = guarded([&] { return run_analyze(*a); }); });
 }
 

@@ -109,8 +109,12 @@ int serve_simulations() {
       MPI_Get_count(&status, MPI_CHAR, &length);
       std::string text(static_cast<std::size_t>(length), '\0');
       MPI_Recv(text.data(), length, MPI_CHAR, 0, kProblem, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+      // The experiment with rank 0's database, so that every rank resolves codes in the same catalogue.
+      const nlohmann::json message = nlohmann::json::parse(text);
+      auto db = std::make_shared<const MaterialDatabase>(
+          material_database_from_documents(message.at("database"), "rank 0's database"));
       problem = std::make_unique<FinProblem>(
-          experiment_from_json(nlohmann::json::parse(text), "rank 0's experiment"));
+          experiment_from_json(message.at("experiment"), "rank 0's experiment", std::move(db)));
       continue;
     }
     const std::vector<double> work = receive_doubles(0, kWork, status);
@@ -123,7 +127,9 @@ int serve_simulations() {
 ComputeBackend make_mpi_backend(const ExperimentDef& experiment, const Problem& problem) {
   int size = 1;
   MPI_Comm_size(MPI_COMM_WORLD, &size);
-  const std::string text = experiment_to_json(experiment).dump();
+  const std::string text = nlohmann::json{{"experiment", experiment_to_json(experiment)},
+                                          {"database", experiment_database(experiment).documents()}}
+                               .dump();
   for (int w = 1; w < size; ++w)
     MPI_Send(text.data(), static_cast<int>(text.size()), MPI_CHAR, w, kProblem, MPI_COMM_WORLD);
   return [&problem, size](const std::vector<const Genes*>& genomes, std::vector<Evaluation>& results) {

@@ -23,16 +23,12 @@ using field_errors::reject;
 using field_errors::str;
 
 // The printable materials named (all of them if none), softest first, with what the fin needs.
-std::vector<PrintableChoice> printable_choices(const std::vector<std::string>& codes,
-                                               const std::string& field) {
-  const MaterialDatabase& db = default_material_database();
-  std::vector<PrintableChoice> out;
+std::vector<FinMaterial> printable_choices(const MaterialDatabase& db, const std::vector<std::string>& codes,
+                                           const std::string& field) {
+  std::vector<FinMaterial> out;
   for (const Material* m : db.printable()) {
     const bool wanted = codes.empty() || std::find(codes.begin(), codes.end(), m->code) != codes.end();
-    if (wanted)
-      out.push_back({m->code, m->nominal_modulus_pa(), m->nominal_density_kg_m3(),
-                     m->poisson_ratio ? m->poisson_ratio->value : 0.0,
-                     m->loss_factor ? m->loss_factor->value : 0.0, m->modulus_pa->min, m->modulus_pa->max});
+    if (wanted) out.push_back(fin_material(*m));
   }
   for (std::size_t i = 0; i < codes.size(); ++i) {
     const Material& m = db.at(codes[i], field + "[" + std::to_string(i) + "]");
@@ -49,7 +45,7 @@ void validate_printable(const ExperimentDef& e) {
     throw InputError(
         "genes: no 'material' gene in a printable experiment (expected {\"name\": \"material\"})");
   if (e.materials.empty()) throw InputError("materials: [] is empty (expected at least one material code)");
-  const double min_feature_mm = default_material_database().printer().min_feature_m * 1e3;
+  const double min_feature_mm = experiment_database(e).printer().min_feature_m * 1e3;
   for (std::size_t i = 0; i < e.genes.size(); ++i)
     if (e.genes[i].name == "thickness_mm" && e.genes[i].min < min_feature_mm)
       reject("genes[" + std::to_string(i) + "].min", str(e.genes[i].min),
@@ -140,12 +136,22 @@ void read_printable(JsonObjectReader& r, ExperimentDef& e) {
     for (const auto& c : *list) codes.push_back(c.get<std::string>());
     if (!e.printable) throw InputError(r.field("materials") + ": given without \"printable\": true");
   }
-  if (e.printable) e.materials = printable_choices(codes, r.field("materials"));
+  if (e.printable) e.materials = printable_choices(*e.database, codes, r.field("materials"));
   if (const nlohmann::json* list = r.child("resins")) {
     if (!list->is_array() || !std::all_of(list->begin(), list->end(), [](auto& c) { return c.is_string(); }))
       throw InputError(r.field("resins") + ": is not an array of two base-resin codes");
     for (const auto& c : *list) e.resins.push_back(c.get<std::string>());
-    e.band_materials = resin_pair_materials(e.resins, r.field("resins"));
+    e.band_materials = resin_pair_materials(*e.database, e.resins, r.field("resins"));
+    // A printable genome with the printer's loaded pair: only the materials that pair prints.
+    if (e.printable) {
+      std::erase_if(e.materials, [&](const FinMaterial& m) {
+        return std::none_of(e.band_materials.begin(), e.band_materials.end(),
+                            [&](const FinMaterial& b) { return b.code == m.code; });
+      });
+      if (e.materials.empty())
+        throw InputError(r.field("materials") + ": none of them prints from " + e.resins[0] + " and " +
+                         e.resins[1] + " (expected materials of the loaded resins)");
+    }
   }
   for (GeneDef& g : e.genes) {
     const bool band_material = g.name.rfind("band_", 0) == 0 && g.name.find("_material") != std::string::npos;
@@ -164,20 +170,28 @@ void read_base_design(JsonObjectReader& r, const std::string& source, const std:
   r.string("design_file", design_file);
   if (design != nullptr && !design_file.empty())
     throw InputError(r.field("design_file") + ": given together with design (expected one or the other)");
-  if (design != nullptr) e.design = design_from_json(*design, source + ": design");
+  if (design != nullptr) e.design = design_from_json(*design, source + ": design", e.database.get());
   if (!design_file.empty()) {
     const std::filesystem::path p = std::filesystem::path(design_file).is_absolute()
                                         ? std::filesystem::path(design_file)
                                         : std::filesystem::path(base_dir) / design_file;
-    e.design = read_design_file(p.string());
+    e.design = read_design_file(p.string(), e.database.get());
   }
 }
 
 }  // namespace
 
+const MaterialDatabase& experiment_database(const ExperimentDef& e) {
+  if (!e.database) throw std::logic_error("experiment: no materials database was handed to it");
+  return *e.database;
+}
+
 ExperimentDef experiment_from_json(const nlohmann::json& document, const std::string& source,
+                                   std::shared_ptr<const MaterialDatabase> database,
                                    const std::string& base_dir) {
   ExperimentDef e;
+  e.database = std::move(database);
+  experiment_database(e);
   JsonObjectReader r(document, source);
   r.string("description", e.description);
   r.integer("runs", e.runs);
@@ -206,8 +220,10 @@ ExperimentDef experiment_from_json(const nlohmann::json& document, const std::st
   return e;
 }
 
-ExperimentDef read_experiment_file(const std::string& path) {
-  return experiment_from_json(read_json_file(path), path, std::filesystem::path(path).parent_path().string());
+ExperimentDef read_experiment_file(const std::string& path,
+                                   std::shared_ptr<const MaterialDatabase> database) {
+  return experiment_from_json(read_json_file(path), path, std::move(database),
+                              std::filesystem::path(path).parent_path().string());
 }
 
 nlohmann::json experiment_to_json(const ExperimentDef& e) {
@@ -241,9 +257,8 @@ FinDesign apply_genes(const ExperimentDef& e, const Genes& genes) {
     const std::string& n = e.genes[i].name;
     const double v = genes[i];
     if (n == "youngs_modulus_gpa") {
-      d.fin.youngs_modulus_pa = v * 1e9;
-      d.fin.material_code.clear();  // a free modulus is no longer the bound material's
-      d.fin.poisson_ratio = d.fin.loss_factor = 0.0;
+      // A free modulus is no longer the bound material's: only its density stays.
+      d.fin.material = FinMaterial{"", v * 1e9, d.fin.material.density_kg_m3};
     } else if (n == "length_cm")
       d.fin.length_m = v * 1e-2;
     else if (n == "height_cm")
@@ -258,12 +273,7 @@ FinDesign apply_genes(const ExperimentDef& e, const Genes& genes) {
       d.gait.bias_rad = v * kDeg;
     else if (n == "material" && !e.materials.empty()) {
       const double last = static_cast<double>(e.materials.size() - 1);
-      const PrintableChoice& m = e.materials[static_cast<std::size_t>(std::clamp(std::floor(v), 0.0, last))];
-      d.fin.youngs_modulus_pa = m.modulus_pa;
-      d.fin.density_kg_m3 = m.density_kg_m3;
-      d.fin.material_code = m.code;
-      d.fin.poisson_ratio = m.poisson_ratio;
-      d.fin.loss_factor = m.loss_factor;
+      d.fin.material = e.materials[static_cast<std::size_t>(std::clamp(std::floor(v), 0.0, last))];
     }
   }
   apply_graded_genes(e, genes, d);
@@ -296,18 +306,18 @@ double worst_case_speed_cm_s(const ExperimentDef& e, const Genes& genes, const F
   for (std::size_t i = 0; i < e.genes.size(); ++i) {
     if (e.genes[i].name != "material") continue;
     const double last = static_cast<double>(e.materials.size() - 1);
-    const PrintableChoice& m =
-        e.materials[static_cast<std::size_t>(std::clamp(std::floor(genes[i]), 0.0, last))];
+    const FinMaterial& m = e.materials[static_cast<std::size_t>(std::clamp(std::floor(genes[i]), 0.0, last))];
     for (const double modulus : {m.modulus_min_pa, m.modulus_max_pa})
-      simulate_at([&](FinDesign& d) { d.fin.youngs_modulus_pa = modulus; });
+      simulate_at([&](FinDesign& d) { d.fin.material.youngs_modulus_pa = modulus; });
   }
   // A graded fin: every band at the soft end of its range, then every band at the stiff end.
   for (const bool soft : {true, false}) {
     if (design.fin.bands.empty() || e.band_materials.empty()) break;
     simulate_at([&](FinDesign& d) {
       for (FinBand& b : d.fin.bands)
-        for (const PrintableChoice& m : e.band_materials)
-          if (m.code == b.material_code) b.youngs_modulus_pa = soft ? m.modulus_min_pa : m.modulus_max_pa;
+        for (const FinMaterial& m : e.band_materials)
+          if (m.code == b.material.code)
+            b.material.youngs_modulus_pa = soft ? m.modulus_min_pa : m.modulus_max_pa;
     });
   }
   return worst * 100.0;
@@ -315,8 +325,8 @@ double worst_case_speed_cm_s(const ExperimentDef& e, const Genes& genes, const F
 
 // The low end of the design's 95 % steady-speed interval, cm/s; NaN when a variant diverges. Run serially:
 // the evaluation is already one job of the batch evaluator's threads.
-double speed_lower_bound_cm_s(const FinDesign& design) {
-  const SpeedInterval s = predict_speed_interval(default_material_database(), design);
+double speed_lower_bound_cm_s(const MaterialDatabase& db, const FinDesign& design) {
+  const SpeedInterval s = predict_speed_interval(db, design);
   return s.valid ? s.low_cm_s : std::nan("");
 }
 
@@ -333,7 +343,7 @@ Evaluation FinProblem::evaluate(const Genes& genes) const {
   if (!r.valid) return {0.0, false};
   if (experiment_.algorithm != AlgorithmKind::kNsga2) {
     if (experiment_.fitness == FitnessKind::kSpeedLowerBound) {
-      const double lcb = speed_lower_bound_cm_s(design);
+      const double lcb = speed_lower_bound_cm_s(experiment_database(experiment_), design);
       return std::isfinite(lcb) ? Evaluation{lcb, true} : Evaluation{0.0, false};
     }
     const double speed =
@@ -344,8 +354,9 @@ Evaluation FinProblem::evaluate(const Genes& genes) const {
   for (const ObjectiveKind kind : experiment_.objectives) {
     const double value = kind == ObjectiveKind::kWorstCaseSpeed
                              ? worst_case_speed_cm_s(experiment_, genes, design, r)
-                         : kind == ObjectiveKind::kSpeedLowerBound ? speed_lower_bound_cm_s(design)
-                                                                   : objective_value(kind, design, r);
+                         : kind == ObjectiveKind::kSpeedLowerBound
+                             ? speed_lower_bound_cm_s(experiment_database(experiment_), design)
+                             : objective_value(kind, design, r);
     // A fish that does not move forward has no cost of transport: ranked behind every valid design.
     if (!std::isfinite(value) || (kind == ObjectiveKind::kCostOfTransport && !(r.mean_speed_m_s > 0)))
       return {0.0, false};

@@ -31,11 +31,13 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
 #include "evolve/objectives.h"
+#include "materials/material_database.h"
 #include "optim/optimizer.h"
 #include "sim/fin_design.h"
 
@@ -59,17 +61,6 @@ struct GeneDef {
 
 // The gene names a fin genome may use.
 const std::vector<std::string>& known_gene_names();
-
-// A material a printable genome may pick: what the fin needs of it.
-struct PrintableChoice {
-  std::string code;
-  double modulus_pa = 0.0;  // the database's nominal (log-midpoint) modulus
-  double density_kg_m3 = 0.0;
-  double poisson_ratio = 0.0;   // 0: not in the database
-  double loss_factor = 0.0;     // 0: not in the database (the design's damping time holds)
-  double modulus_min_pa = 0.0;  // the database's range, for the worst-case speed
-  double modulus_max_pa = 0.0;
-};
 
 struct ExperimentDef {
   std::string description;
@@ -96,15 +87,23 @@ struct ExperimentDef {
   std::vector<GeneDef> genes;
   double fixed_area_m2 = 0.0;  // > 0: height follows length
   bool printable = false;
-  std::vector<PrintableChoice> materials;       // printable: softest first
-  std::vector<std::string> resins;              // graded fins: the two base resins (graded_genome.h)
-  std::vector<PrintableChoice> band_materials;  // graded fins: the materials of that pair, softest first
+  std::vector<FinMaterial> materials;       // printable: softest first (the database's, with ranges)
+  std::vector<std::string> resins;          // graded fins: the two base resins (graded_genome.h)
+  std::vector<FinMaterial> band_materials;  // graded fins: the materials of that pair, softest first
   FinDesign design;
+  // The catalogue the material genes pick from, the base design's codes are read with, and whose printer
+  // bounds the thickness genes and the speed intervals: handed to the reader, never fetched.
+  std::shared_ptr<const MaterialDatabase> database;
 };
 
+// `database` must not be null: a printable or graded genome and any material code in the base design are
+// resolved in it.
 ExperimentDef experiment_from_json(const nlohmann::json& document, const std::string& source,
+                                   std::shared_ptr<const MaterialDatabase> database,
                                    const std::string& base_dir = ".");
-ExperimentDef read_experiment_file(const std::string& path);
+ExperimentDef read_experiment_file(const std::string& path, std::shared_ptr<const MaterialDatabase> database);
+// The experiment's database; std::logic_error when a hand-built experiment has none.
+const MaterialDatabase& experiment_database(const ExperimentDef& experiment);
 nlohmann::json experiment_to_json(const ExperimentDef& experiment);  // design inlined
 void validate(const ExperimentDef& experiment);
 

@@ -46,25 +46,22 @@ bool is_graded_gene(const std::string& name) {
   return std::regex_match(name, graded_pattern());
 }
 
-std::vector<PrintableChoice> resin_pair_materials(const std::vector<std::string>& resins,
-                                                  const std::string& field) {
-  const MaterialDatabase& db = default_material_database();
+std::vector<FinMaterial> resin_pair_materials(const MaterialDatabase& db,
+                                              const std::vector<std::string>& resins,
+                                              const std::string& field) {
   if (resins.size() != 2)
     throw InputError(
         field + ": " + std::to_string(resins.size()) +
         " resins (expected the two base resins the printer has loaded, e.g. [\"FLX930\", \"RGD835\"])");
   for (std::size_t i = 0; i < resins.size(); ++i) db.at(resins[i], field + "[" + std::to_string(i) + "]");
-  std::vector<PrintableChoice> out;
+  std::vector<FinMaterial> out;
   for (const Material* m : db.printable()) {
     const auto slots = m->resin_slots();
     const bool fits = std::all_of(slots.begin(), slots.end(), [&](const auto& slot) {
       return std::any_of(slot.begin(), slot.end(),
                          [&](const std::string& r) { return r == resins[0] || r == resins[1]; });
     });
-    if (fits)
-      out.push_back({m->code, m->nominal_modulus_pa(), m->nominal_density_kg_m3(),
-                     m->poisson_ratio ? m->poisson_ratio->value : 0.0,
-                     m->loss_factor ? m->loss_factor->value : 0.0, m->modulus_pa->min, m->modulus_pa->max});
+    if (fits) out.push_back(fin_material(*m));
   }
   if (out.empty())
     throw InputError(field + ": no printable material is made of " + resins[0] + " and " + resins[1] +
@@ -83,7 +80,8 @@ void validate_graded(const ExperimentDef& e) {
                      ", or none for equal bands)");
   if (bands > 0 && e.band_materials.empty())
     throw InputError("resins: not given (expected the two base resins the bands are printed with)");
-  if (bands == 0 && !e.resins.empty()) throw InputError("resins: given without band_k_material genes");
+  if (bands == 0 && !e.resins.empty() && !e.printable)
+    throw InputError("resins: given without band_k_material genes or \"printable\": true");
   for (const auto& g : e.genes) {
     if ((g.name == "material" || g.name == "youngs_modulus_gpa") && bands > 0)
       throw InputError("genes: '" + g.name +
@@ -95,7 +93,7 @@ void validate_graded(const ExperimentDef& e) {
                        " (expected chord fractions within 0 .. 1)");
   }
   if (bands > 0 || spans > 0) {
-    const double min_feature_mm = default_material_database().printer().min_feature_m * 1e3;
+    const double min_feature_mm = experiment_database(e).printer().min_feature_m * 1e3;
     for (std::size_t i = 0; i < e.genes.size(); ++i)
       if ((e.genes[i].name == "tip_thickness_mm" || e.genes[i].name == "thickness_mm") &&
           e.genes[i].min < min_feature_mm)
@@ -152,14 +150,15 @@ void apply_graded_genes(const ExperimentDef& e, const Genes& genes, FinDesign& d
   d.fin.bands.clear();
   double previous = 0.0;
   for (std::size_t b = 0; b < materials.size(); ++b) {
-    const PrintableChoice& m = e.band_materials[materials[b]];
+    const FinMaterial& m = e.band_materials[materials[b]];
     // A boundary on or behind its predecessor makes an empty band: it is nudged just behind it.
     const double end = b + 1 == materials.size() ? 1.0 : std::max(ends[b], previous + 1e-6);
-    d.fin.bands.push_back(
-        {std::min(end, 1.0), m.modulus_pa, m.density_kg_m3, m.poisson_ratio, m.loss_factor, m.code});
+    d.fin.bands.push_back({std::min(end, 1.0), m});
     previous = d.fin.bands.back().end_fraction;
   }
-  d.fin.material_code = d.fin.bands.front().material_code;
+  // The fin's own material is its root band's, whole: a code beside another material's modulus would be
+  // refused on reading the design back.
+  d.fin.material = d.fin.bands.front().material;
 }
 
 }  // namespace finforge

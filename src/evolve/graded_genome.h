@@ -23,9 +23,10 @@ namespace finforge {
 // Whether `name` is one of the graded-fin genes above.
 bool is_graded_gene(const std::string& name);
 
-// Every printable material whose resin slots the pair can fill, softest first.
-std::vector<PrintableChoice> resin_pair_materials(const std::vector<std::string>& resins,
-                                                  const std::string& field);
+// Every printable material of `db` whose resin slots the pair can fill, softest first.
+std::vector<FinMaterial> resin_pair_materials(const MaterialDatabase& db,
+                                              const std::vector<std::string>& resins,
+                                              const std::string& field);
 
 // The graded genes' own rules: contiguous indices, the resin pair, printable thicknesses.
 void validate_graded(const ExperimentDef& experiment);

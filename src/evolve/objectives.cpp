@@ -30,7 +30,7 @@ std::string objective_names() {
 }
 
 double fish_mass_kg(const FinDesign& d) {
-  return d.body.mass_kg + d.fin.density_kg_m3 * d.fin.length_m * d.fin.height_m * d.fin.thickness_m;
+  return d.body.mass_kg + fin_mass(d.fin);  // integrated over a shaped fin's profile, taper and bands
 }
 
 double objective_value(ObjectiveKind kind, const FinDesign& design, const SimulationResult& r) {

@@ -56,12 +56,13 @@ ExperimentDef with_seed(ExperimentDef e, int seed) {
 
 }  // namespace
 
-std::vector<BenchmarkProblem> standard_benchmark_problems(const std::string& dir) {
+std::vector<BenchmarkProblem> standard_benchmark_problems(const std::string& dir,
+                                                          std::shared_ptr<const MaterialDatabase> db) {
   const std::filesystem::path d(dir);
-  return {
-      {"paper modulus (1-D)", read_experiment_file((d / "paper_ga.json").string())},
-      {"paper morphology (2-D)", read_experiment_file((d / "paper_morphology.json").string())},
-      {"printable genome (material, thickness)", read_experiment_file((d / "printable_ga.json").string())}};
+  return {{"paper modulus (1-D)", read_experiment_file((d / "paper_ga.json").string(), db)},
+          {"paper morphology (2-D)", read_experiment_file((d / "paper_morphology.json").string(), db)},
+          {"printable genome (material, thickness)",
+           read_experiment_file((d / "printable_ga.json").string(), db)}};
 }
 
 std::vector<BenchmarkRow> run_optimizer_benchmark(const std::vector<BenchmarkProblem>& problems,

@@ -48,7 +48,8 @@ struct BenchmarkOptions {
 
 // The three problems of the README's table, read from `examples_dir`: paper_ga.json,
 // paper_morphology.json and printable_ga.json.
-std::vector<BenchmarkProblem> standard_benchmark_problems(const std::string& examples_dir);
+std::vector<BenchmarkProblem> standard_benchmark_problems(const std::string& examples_dir,
+                                                          std::shared_ptr<const MaterialDatabase> database);
 
 std::vector<BenchmarkRow> run_optimizer_benchmark(const std::vector<BenchmarkProblem>& problems,
                                                   const BenchmarkOptions& options);

@@ -41,8 +41,8 @@ std::vector<std::string> colour_keys(const ExperimentDef& e, const std::vector<I
   std::vector<double> moduli;
   for (const auto& m : members) {
     const FinDesign d = apply_genes(e, m.genes);
-    keys.push_back(d.fin.material_code);
-    moduli.push_back(d.fin.youngs_modulus_pa / 1e9);
+    keys.push_back(d.fin.material.code);
+    moduli.push_back(d.fin.material.youngs_modulus_pa / 1e9);
   }
   if (moduli.empty() || !keys.front().empty()) return keys;
   const auto [lo, hi] = std::minmax_element(moduli.begin(), moduli.end());
@@ -175,7 +175,7 @@ void ParetoLog::finish(const std::vector<LockstepRun>& runs, nlohmann::json& res
                             {"objectives", objectives},
                             {"fin_stiffness_n_m", fin_stiffness(d.fin)}};
     for (std::size_t g = 0; g < e_.genes.size(); ++g) entry["genes"][e_.genes[g].name] = m.genes[g];
-    if (!d.fin.material_code.empty()) entry["material"] = d.fin.material_code;
+    if (!d.fin.material.code.empty()) entry["material"] = d.fin.material.code;
     front.push_back(entry);
   }
   nlohmann::json reference = nlohmann::json::object();

@@ -50,7 +50,8 @@ void add_rows(const std::string& text, const std::string& source, std::string& h
 
 }  // namespace
 
-void merge_array_runs(const std::vector<std::string>& task_dirs, const std::string& out_dir) {
+void merge_array_runs(const std::vector<std::string>& task_dirs, const std::string& out_dir,
+                      std::shared_ptr<const MaterialDatabase> database) {
   if (task_dirs.empty())
     throw InputError("merge: no task folders given (expected the job array's --out folders)");
   nlohmann::json experiment_json;
@@ -71,7 +72,7 @@ void merge_array_runs(const std::vector<std::string>& task_dirs, const std::stri
                          " appears in two tasks (expected each run once)");
     add_rows(read_all(fs::path(dir) / "history.csv"), dir, header, rows);
   }
-  const ExperimentDef e = experiment_from_json(experiment_json, "merge: experiment");
+  const ExperimentDef e = experiment_from_json(experiment_json, "merge: experiment", std::move(database));
   for (long r = 0; r < e.runs; ++r)
     if (!runs.count(r))
       throw InputError("merge: run " + std::to_string(r) + " of " + std::to_string(e.runs) +

@@ -3,12 +3,16 @@
 // (rows in generation, run, individual order), best_design.json and figures, byte for byte.
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
+
+#include "materials/material_database.h"
 
 namespace finforge {
 
 // InputError naming the folder when a task is missing, repeated, unfinished or from another experiment.
-void merge_array_runs(const std::vector<std::string>& task_dirs, const std::string& out_dir);
+void merge_array_runs(const std::vector<std::string>& task_dirs, const std::string& out_dir,
+                      std::shared_ptr<const MaterialDatabase> database);
 
 }  // namespace finforge

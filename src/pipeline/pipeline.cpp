@@ -115,29 +115,13 @@ std::string joined_resins(const MaterialDatabase& db, const std::vector<const Ma
   return out;
 }
 
-bool graded(const FinDesign& d) {
-  return !d.fin.bands.empty() && !is_uniform(d.fin);
-}
-
-// Every material the blade is printed in: each band's, or the one bound material.
-std::vector<const Material*> blade_materials(const MaterialDatabase& db, const FinDesign& d) {
-  std::vector<const Material*> out;
-  if (graded(d)) {
-    for (std::size_t i = 0; i < d.fin.bands.size(); ++i)
-      out.push_back(&db.at(d.fin.bands[i].material_code, "fin.bands[" + std::to_string(i) + "].material"));
-  } else {
-    out.push_back(&db.at(d.fin.material_code, "fin.material"));
-  }
-  return out;
-}
-
 // A graded fin's bands are database materials already (its genome picks them from one resin pair):
 // nothing to match, the bands are recorded.
 void record_graded_bands(const MaterialDatabase& db, const FinDesign& best, const fs::path& dir) {
   nlohmann::json bands = nlohmann::json::array();
   double start = 0.0;
   for (const FinBand& b : best.fin.bands) {
-    const Material& m = db.at(b.material_code, "fin.bands.material");
+    const Material& m = db.at(b.material.code, "fin.bands.material");
     bands.push_back({{"code", m.code},
                      {"name", m.name},
                      {"start_fraction", start},
@@ -152,7 +136,7 @@ void record_graded_bands(const MaterialDatabase& db, const FinDesign& best, cons
       joined_resins(db, blade_materials(db, best)) + ".";
   fs::create_directories(dir / "match");
   const nlohmann::json j = {{"graded", true},
-                            {"chosen", best.fin.bands.front().material_code},
+                            {"chosen", best.fin.bands.front().material.code},
                             {"bands", bands},
                             {"matches", nlohmann::json::array()}};
   write_file_atomically((dir / "match" / "matches.json").string(), j.dump(2) + "\n");
@@ -160,13 +144,13 @@ void record_graded_bands(const MaterialDatabase& db, const FinDesign& best, cons
 }
 
 void stage_match(const PipelineDef& p, const fs::path& dir, std::vector<std::string>& warnings) {
-  const MaterialDatabase& db = default_material_database();
-  const FinDesign best = read_design_file((dir / "evolve" / "best_design.json").string());
-  if (graded(best)) {
+  const MaterialDatabase& db = *p.database;
+  const FinDesign best = read_design_file((dir / "evolve" / "best_design.json").string(), &db);
+  if (is_graded(best.fin)) {
     record_graded_bands(db, best, dir);
     return;
   }
-  MatchReport report = rank_materials(db, best.fin.youngs_modulus_pa);
+  MatchReport report = rank_materials(db, best.fin.material.youngs_modulus_pa);
   MatchOptions options = p.match;
   options.threads = p.threads;
   predict_matches(db, best, options, report);
@@ -180,7 +164,7 @@ void stage_match(const PipelineDef& p, const fs::path& dir, std::vector<std::str
   FinDesign printable = bind_material(db, best, *pick.material, false);
   printable.fin.thickness_m = pick.printed_thickness_m;
   std::ostringstream d;
-  d << "Evolved fin (" << str(best.fin.youngs_modulus_pa / 1e9) << " GPa at "
+  d << "Evolved fin (" << str(best.fin.material.youngs_modulus_pa / 1e9) << " GPa at "
     << str(best.fin.thickness_m * 1e3) << " mm) bound to " << pick.material->code << " ("
     << pick.material->name << ") at " << str(pick.printed_thickness_m * 1e3)
     << " mm, the thickness that keeps its stiffness K = E d h^3/(12 l)"
@@ -227,7 +211,7 @@ std::string tab_material_for(const MaterialDatabase& db, const FinDesign& printa
 // The paper's reference fin: among the materials whose range contains the reference modulus (nearest
 // nominal first), the first that prints in one job with the printable fin and its tab.
 FinDesign reference_fin(const PipelineDef& p, const FinDesign& printable, const std::string& tab_code) {
-  const MaterialDatabase& db = default_material_database();
+  const MaterialDatabase& db = *p.database;
   const MatchReport ranked = rank_materials(db, p.reference_modulus_pa);
   const Material* m = ranked.matches.front().material;
   std::vector<const Material*> plate = blade_materials(db, printable);
@@ -258,8 +242,8 @@ FinDesign reference_fin(const PipelineDef& p, const FinDesign& printable, const 
 // fin.stl, fin.3mf, and the trial plate: trial_set.3mf when both fins print in one job, else one
 // trial_set_jobN.3mf per job the printer needs.
 void stage_export(const PipelineDef& p, const fs::path& dir, std::vector<std::string>& warnings) {
-  const MaterialDatabase& db = default_material_database();
-  const FinDesign printable = read_design_file((dir / "match" / "printable_design.json").string());
+  const MaterialDatabase& db = *p.database;
+  const FinDesign printable = read_design_file((dir / "match" / "printable_design.json").string(), &db);
   ExportOptions options = p.export_options;
   options.tab.material_code = tab_material_for(db, printable, options, warnings);
   const FinDesign reference = reference_fin(p, printable, options.tab.material_code);
@@ -293,7 +277,7 @@ void stage_trials(const PipelineDef& p, const fs::path& dir, std::vector<std::st
                                           (dir / "export" / "reference_design.json").string()};
   TrialPlanDef def = p.trials;
   def.threads = p.threads;
-  const TrialPlan plan = make_trial_plan(files, def, default_material_database());
+  const TrialPlan plan = make_trial_plan(files, def, *p.database);
   for (const auto& w : plan.warnings) warnings.push_back("trials: " + w);
   write_trial_plan(plan, (dir / "trials").string());
 }
@@ -307,10 +291,32 @@ const std::vector<std::string>& pipeline_stages() {
 
 namespace {
 
+// "database": {"materials_file", "printer_file"} (relative to the pipeline file; either may be left out
+// for the embedded one); absent, the database the caller handed in.
+std::shared_ptr<const MaterialDatabase> read_database_key(JsonObjectReader& r, const std::string& base_dir,
+                                                          std::shared_ptr<const MaterialDatabase> fallback) {
+  const nlohmann::json* key = r.child("database");
+  if (key == nullptr) {
+    if (!fallback) throw std::logic_error("pipeline: no materials database was handed to the reader");
+    return fallback;
+  }
+  JsonObjectReader dr(*key, r.field("database"));
+  std::string materials, printer;
+  const auto relative = [&](std::string& path) {
+    if (!path.empty() && !fs::path(path).is_absolute()) path = (fs::path(base_dir) / path).string();
+  };
+  dr.string("materials_file", materials);
+  dr.string("printer_file", printer);
+  dr.reject_unknown_keys();
+  relative(materials);
+  relative(printer);
+  return std::make_shared<const MaterialDatabase>(read_material_database(materials, printer));
+}
+
 // Every stage's settings, checked before the first stage runs: a bad tab or replicate count must not
 // cost an evolution first.
 void validate_stage_settings(const PipelineDef& p, const std::string& source) {
-  const MaterialDatabase& db = default_material_database();
+  const MaterialDatabase& db = *p.database;
   const TabDef& tab = p.export_options.tab;
   if (tab.enabled) {
     if (!(tab.length_m > 0) || !std::isfinite(tab.length_m))
@@ -330,23 +336,25 @@ void validate_stage_settings(const PipelineDef& p, const std::string& source) {
 }  // namespace
 
 PipelineDef pipeline_from_json(const nlohmann::json& doc, const std::string& source,
+                               std::shared_ptr<const MaterialDatabase> database,
                                const std::string& base_dir) {
   PipelineDef p;
   p.source = doc;
   p.match.robust = true;
   JsonObjectReader r(doc, source);
   r.string("description", p.description);
+  p.database = read_database_key(r, base_dir, std::move(database));
   const nlohmann::json* experiment = r.child("experiment");
   std::string experiment_file;
   r.string("experiment_file", experiment_file);
   if ((experiment == nullptr) == experiment_file.empty())
     throw InputError(r.field("experiment") + ": give exactly one of experiment and experiment_file");
   if (experiment != nullptr) {
-    p.experiment = experiment_from_json(*experiment, source + ": experiment", base_dir);
+    p.experiment = experiment_from_json(*experiment, source + ": experiment", p.database, base_dir);
   } else {
     const fs::path f = fs::path(experiment_file).is_absolute() ? fs::path(experiment_file)
                                                                : fs::path(base_dir) / experiment_file;
-    p.experiment = read_experiment_file(f.string());
+    p.experiment = read_experiment_file(f.string(), p.database);
   }
   if (const nlohmann::json* m = r.child("match")) {
     JsonObjectReader mr(*m, r.field("match"));
@@ -395,13 +403,14 @@ PipelineDef pipeline_from_json(const nlohmann::json& doc, const std::string& sou
   return p;
 }
 
-PipelineDef read_pipeline_file(const std::string& path) {
-  return pipeline_from_json(read_json_file(path), path, fs::path(path).parent_path().string());
+PipelineDef read_pipeline_file(const std::string& path, std::shared_ptr<const MaterialDatabase> database) {
+  return pipeline_from_json(read_json_file(path), path, std::move(database),
+                            fs::path(path).parent_path().string());
 }
 
-PipelineDef default_pipeline() {
+PipelineDef default_pipeline(std::shared_ptr<const MaterialDatabase> database) {
   return pipeline_from_json(parse_json_text(kEmbeddedDefaultPipelineJson, "pipeline_default.json (embedded)"),
-                            "pipeline_default.json (embedded)");
+                            "pipeline_default.json (embedded)", std::move(database));
 }
 
 PipelineResult run_pipeline(const PipelineDef& p, const PipelineOptions& o) {

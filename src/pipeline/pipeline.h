@@ -9,6 +9,7 @@
 //              "tab_material": "RGD835"},
 //   "trials": {"replicates": 5, "seed": 1, "distance_m": 1.0, "settle_s": 20, "assumed_sd_cm_s": 0.3,
 //              "reference_modulus_gpa": 1.9, "reference_thickness_mm": 1.0},
+//   "database": {"materials_file": "my_materials.json", "printer_file": "my_printer.json"},
 //   "threads": 0
 // }
 // Paths are relative to the pipeline file.
@@ -39,13 +40,17 @@ struct PipelineDef {
   double reference_thickness_m = 1e-3;  // ... printed as its physical fins were
   int threads = 0;                      // 0 = all cores
   nlohmann::json source;                // the file as read, written to DIR/pipeline.json
+  // The one catalogue every stage uses: the evolution's genes, the match, the export, the trials.
+  std::shared_ptr<const MaterialDatabase> database;
 };
 
+// `database`: the one to use unless the file has a "database" key (the CLI's --database, or the embedded).
 PipelineDef pipeline_from_json(const nlohmann::json& document, const std::string& source,
+                               std::shared_ptr<const MaterialDatabase> database,
                                const std::string& base_dir = ".");
-PipelineDef read_pipeline_file(const std::string& path);
+PipelineDef read_pipeline_file(const std::string& path, std::shared_ptr<const MaterialDatabase> database);
 // The embedded default (examples/pipeline_default.json): a short evolution of the paper's fin.
-PipelineDef default_pipeline();
+PipelineDef default_pipeline(std::shared_ptr<const MaterialDatabase> database);
 
 const std::vector<std::string>& pipeline_stages();  // evolve, match, export, trials, report
 

@@ -47,7 +47,7 @@ std::string design_rows(const FinDesign& d) {
       << num(thickness_at(d.fin, 1.0) * 1e3) << " mm</td></tr>"
       << "<tr><td>bands</td><td>";
     for (const auto& b : d.fin.bands)
-      o << xml_escape(b.material_code) << " (" << num(b.youngs_modulus_pa / 1e6) << " MPa) to "
+      o << xml_escape(b.material.code) << " (" << num(b.material.youngs_modulus_pa / 1e6) << " MPa) to "
         << num(b.end_fraction, 3) << "; ";
     o << "</td></tr><tr><td>stiffness K = 1 / &int; ds / EI</td><td>" << num(fin_stiffness(d.fin))
       << " N m</td></tr><tr><td>gait</td><td>" << num(d.gait.frequency_hz) << " Hz, &plusmn;"
@@ -56,10 +56,10 @@ std::string design_rows(const FinDesign& d) {
   }
   o << "<tr><td>length x height x thickness</td><td>" << num(d.fin.length_m * 100) << " x "
     << num(d.fin.height_m * 100) << " cm x " << num(d.fin.thickness_m * 1e3) << " mm</td></tr>"
-    << "<tr><td>Young's modulus</td><td>" << num(d.fin.youngs_modulus_pa / 1e6) << " MPa</td></tr>"
+    << "<tr><td>Young's modulus</td><td>" << num(d.fin.material.youngs_modulus_pa / 1e6) << " MPa</td></tr>"
     << "<tr><td>stiffness K = E d h<sup>3</sup>/(12 l)</td><td>" << num(fin_stiffness(d.fin))
     << " N m</td></tr>"
-    << "<tr><td>material</td><td>" << xml_escape(d.fin.material_code.empty() ? "(none)" : d.fin.material_code)
+    << "<tr><td>material</td><td>" << xml_escape(d.fin.material.code.empty() ? "(none)" : d.fin.material.code)
     << "</td></tr><tr><td>gait</td><td>" << num(d.gait.frequency_hz) << " Hz, &plusmn;"
     << num(d.gait.amplitude_rad * 180 / 3.141592653589793) << "&deg;</td></tr>";
   return o.str();
@@ -134,12 +134,12 @@ struct StageOutputs {
   FinDesign best, printable, reference;
 };
 
-StageOutputs read_stage_outputs(const fs::path& dir) {
+StageOutputs read_stage_outputs(const fs::path& dir, const MaterialCatalogue& db) {
   StageOutputs s;
   s.results = parse_json_text(read_file(dir / "evolve" / "results.json"), "results.json");
-  s.best = read_design_file((dir / "evolve" / "best_design.json").string());
-  s.printable = read_design_file((dir / "match" / "printable_design.json").string());
-  s.reference = read_design_file((dir / "export" / "reference_design.json").string());
+  s.best = read_design_file((dir / "evolve" / "best_design.json").string(), &db);
+  s.printable = read_design_file((dir / "match" / "printable_design.json").string(), &db);
+  s.reference = read_design_file((dir / "export" / "reference_design.json").string(), &db);
   s.matches = parse_json_text(read_file(dir / "match" / "matches.json"), "matches.json");
   s.plan = parse_json_text(read_file(dir / "trials" / "plan.json"), "plan.json");
   return s;
@@ -159,16 +159,14 @@ std::string stiffness_profile_svg(const FinDef& fin) {
   const std::vector<FinBand> bands = fin.bands.empty() ? std::vector<FinBand>{band_at(fin, 0.0)} : fin.bands;
   double start = 0.0;
   for (std::size_t b = 0; b < bands.size(); ++b) {
-    PlotSeries line{bands[b].material_code.empty() ? "band " + std::to_string(b + 1) : bands[b].material_code,
+    PlotSeries line{bands[b].material.code.empty() ? "band " + std::to_string(b + 1) : bands[b].material.code,
                     {},
                     {},
                     {},
                     palette[b % palette.size()]};
     for (int k = 0; k <= 40; ++k) {
       const double s = start + (bands[b].end_fraction - start) * k / 40.0, h = thickness_at(fin, s);
-      const double e = bands[b].poisson_ratio > 0 ? bands[b].youngs_modulus_pa /
-                                                        (1 - bands[b].poisson_ratio * bands[b].poisson_ratio)
-                                                  : bands[b].youngs_modulus_pa;
+      const double e = plate_modulus(bands[b].material);
       line.x.push_back(s * fin.length_m * 100.0);
       line.y.push_back(e * span_at(fin, s) * h * h * h / 12.0);
     }
@@ -335,7 +333,7 @@ void write_warnings_and_files(std::ostream& o, const nlohmann::json& state, cons
 std::string write_pipeline_report(const PipelineDef& p, const std::string& dir_text,
                                   const nlohmann::json& state, int /*threads*/) {
   const fs::path dir(dir_text);
-  const StageOutputs outputs = read_stage_outputs(dir);
+  const StageOutputs outputs = read_stage_outputs(dir, *p.database);
   const ReportFigures figures = make_figures(dir, outputs.printable);
   std::ostringstream o;
   write_head_and_evolution(o, p, outputs, dir);

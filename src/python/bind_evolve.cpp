@@ -16,9 +16,10 @@ namespace py = pybind11;
 namespace finforge::python {
 namespace {
 
-ExperimentDef to_experiment(const py::handle& o) {
-  if (py::isinstance<py::dict>(o)) return experiment_from_json(to_json(o, "experiment"), "experiment", ".");
-  return read_experiment_file(to_path(o, "experiment"));
+ExperimentDef to_experiment(const py::handle& o, std::shared_ptr<const MaterialDatabase> db) {
+  if (py::isinstance<py::dict>(o))
+    return experiment_from_json(to_json(o, "experiment"), "experiment", std::move(db), ".");
+  return read_experiment_file(to_path(o, "experiment"), std::move(db));
 }
 
 struct Overrides {
@@ -34,7 +35,7 @@ void apply(const Overrides& o, ExperimentDef& e) {
   if (o.population) e.population = *o.population;
   if (o.evaluations) e.evaluations = *o.evaluations;
   if (o.seed) e.seed = *o.seed;
-  if (!o.design.is_none()) e.design = to_design(o.design, "design");
+  if (!o.design.is_none()) e.design = to_design(o.design, "design", e.database.get());
   validate(e);
 }
 
@@ -50,8 +51,8 @@ py::dict progress_dict(const EvolutionProgress& p) {
 }
 
 py::dict evolve(const py::object& experiment, const py::object& out, int threads, const py::object& progress,
-                bool resume, const Overrides& overrides) {
-  ExperimentDef e = to_experiment(experiment);
+                bool resume, const Overrides& overrides, std::shared_ptr<const MaterialDatabase> db) {
+  ExperimentDef e = to_experiment(experiment, std::move(db));
   apply(overrides, e);
   if (threads < 0)
     throw InputError("threads: " + std::to_string(threads) + " is out of range (expected >= 0)");
@@ -92,14 +93,17 @@ void bind_evolve(py::module_& m) {
       "evolve",
       [](const py::object& experiment, const py::object& out, int threads, const py::object& progress,
          bool resume, std::optional<int> runs, std::optional<int> generations, std::optional<int> population,
-         std::optional<int> evaluations, std::optional<std::uint64_t> seed, const py::object& design) {
+         std::optional<int> evaluations, std::optional<std::uint64_t> seed, const py::object& design,
+         const py::object& database, const py::object& printer) {
         return evolve(experiment, out, threads, progress, resume,
-                      Overrides{runs, generations, population, evaluations, seed, design});
+                      Overrides{runs, generations, population, evaluations, seed, design},
+                      load_database(database, printer));
       },
       py::arg("experiment"), py::kw_only(), py::arg("out"), py::arg("threads") = 0,
       py::arg("progress") = py::none(), py::arg("resume") = false, py::arg("runs") = py::none(),
       py::arg("generations") = py::none(), py::arg("population") = py::none(),
       py::arg("evaluations") = py::none(), py::arg("seed") = py::none(), py::arg("design") = py::none(),
+      py::arg("database") = py::none(), py::arg("printer") = py::none(),
       R"(Evolve fins (the CLI's `finforge evolve`): the same outputs in `out`, the same bytes for the same seed.
 
 experiment: an experiment file's path, or a dict in its keys (relative paths from the working folder).

@@ -21,13 +21,13 @@ struct ExportArgs {
   py::object database, printer;
 };
 
-std::vector<FinDesign> designs_of(const py::object& designs) {
+std::vector<FinDesign> designs_of(const py::object& designs, const MaterialDatabase& db) {
   std::vector<FinDesign> out;
   if (py::isinstance<py::list>(designs) || py::isinstance<py::tuple>(designs)) {
     std::size_t i = 0;
-    for (const auto& d : designs) out.push_back(to_design(d, "designs[" + std::to_string(i++) + "]"));
+    for (const auto& d : designs) out.push_back(to_design(d, "designs[" + std::to_string(i++) + "]", &db));
   } else {
-    out.push_back(to_design(designs, "designs"));
+    out.push_back(to_design(designs, "designs", &db));
   }
   if (out.empty()) throw InputError("designs: none given (expected at least one design)");
   return out;
@@ -38,7 +38,9 @@ py::dict export_designs(const py::object& designs_object, const py::object& out_
     throw InputError("format: '" + a.format + "' is not known (expected stl or 3mf)");
   if (a.ascii && a.format != "stl")
     throw InputError("ascii: given with format " + a.format + " (expected stl)");
-  const std::vector<FinDesign> designs = designs_of(designs_object);
+  const std::shared_ptr<const MaterialDatabase> database = load_database(a.database, a.printer);
+  const MaterialDatabase& db = *database;
+  const std::vector<FinDesign> designs = designs_of(designs_object, db);
   if (a.format == "stl" && designs.size() > 1)
     throw InputError("designs: " + std::to_string(designs.size()) +
                      " given with format stl (expected one; several make a plate with format 3mf)");
@@ -53,9 +55,6 @@ py::dict export_designs(const py::object& designs_object, const py::object& out_
     parse_holes(to_path(a.holes, "holes"), "holes", options.tab);
   }
   const std::string out = to_path(out_object, "out");
-  const MaterialDatabase db =
-      read_material_database(a.database.is_none() ? "" : to_path(a.database, "database"),
-                             a.printer.is_none() ? "" : to_path(a.printer, "printer"));
   ExportSummary summary;
   without_gil([&] {
     summary = a.format == "stl" ? export_stl(designs.front(), options, db, out, a.ascii)

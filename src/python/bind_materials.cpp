@@ -13,19 +13,10 @@ namespace py = pybind11;
 namespace finforge::python {
 namespace {
 
-// The embedded Connex350 set unless a database or printer file is given (the CLI's --database, --printer).
-std::shared_ptr<const MaterialDatabase> load(const py::object& database, const py::object& printer) {
-  if (database.is_none() && printer.is_none())
-    return {std::shared_ptr<const MaterialDatabase>{}, &default_material_database()};
-  return std::make_shared<const MaterialDatabase>(
-      read_material_database(database.is_none() ? "" : to_path(database, "database"),
-                             printer.is_none() ? "" : to_path(printer, "printer")));
-}
-
 py::dict match(const py::object& modulus_gpa, const py::object& design_object, int top, const MatchOptions& o,
                const std::shared_ptr<const MaterialDatabase>& db) {
   std::optional<FinDesign> design;
-  if (!design_object.is_none()) design = to_design(design_object);
+  if (!design_object.is_none()) design = to_design(design_object, "design", db.get());
   double target = 0.0;
   if (!modulus_gpa.is_none()) {
     target = to_number(modulus_gpa, "modulus_gpa") * 1e9;
@@ -33,7 +24,7 @@ py::dict match(const py::object& modulus_gpa, const py::object& design_object, i
       throw InputError("modulus_gpa: " + py::repr(modulus_gpa).cast<std::string>() +
                        " is not positive (expected a modulus > 0)");
   } else if (design) {
-    target = design->fin.youngs_modulus_pa;
+    target = design->fin.material.youngs_modulus_pa;
   } else {
     throw InputError("modulus_gpa: missing (expected a modulus in GPa, or design)");
   }
@@ -48,7 +39,7 @@ py::dict match(const py::object& modulus_gpa, const py::object& design_object, i
     MatchReport report = rank_materials(*db, target);
     if (design) {
       FinDesign at_target = *design;
-      at_target.fin.youngs_modulus_pa = target;
+      at_target.fin.material.youngs_modulus_pa = target;
       predict_matches(*db, at_target, o, report);
     }
     if (report.matches.size() > static_cast<std::size_t>(top)) report.matches.resize(top);
@@ -65,7 +56,7 @@ void bind_materials(py::module_& parent) {
       "list",
       [](const py::object& database, const py::object& printer) {
         nlohmann::json j = nlohmann::json::array();
-        for (const auto& material : load(database, printer)->materials())
+        for (const auto& material : load_database(database, printer)->materials())
           j.push_back(material_to_json(material));
         return from_json(j);
       },
@@ -75,7 +66,7 @@ void bind_materials(py::module_& parent) {
   m.def(
       "show",
       [](const std::string& code, const py::object& database, const py::object& printer) {
-        return from_json(material_to_json(load(database, printer)->at(code, "code")));
+        return from_json(material_to_json(load_database(database, printer)->at(code, "code")));
       },
       py::arg("code"), py::kw_only(), py::arg("database") = py::none(), py::arg("printer") = py::none(),
       "One material (e.g. 'RGD835') with every value's provenance and source; ValueError if unknown.");
@@ -88,7 +79,7 @@ void bind_materials(py::module_& parent) {
         o.samples = samples;
         o.seed = seed;
         o.threads = threads;
-        return match(modulus_gpa, design, top, o, load(database, printer));
+        return match(modulus_gpa, design, top, o, load_database(database, printer));
       },
       py::kw_only(), py::arg("modulus_gpa") = py::none(), py::arg("design") = py::none(), py::arg("top") = 5,
       py::arg("robust") = false, py::arg("samples") = 0, py::arg("seed") = 1, py::arg("threads") = 0,
@@ -102,8 +93,9 @@ error and ranks by the worst case (samples extra seeded draws per material, 0 ..
       "apply",
       [](const py::object& design, const std::string& material, bool keep_stiffness,
          const py::object& database, const py::object& printer) {
-        const auto db = load(database, printer);
-        return bind_material(*db, to_design(design), db->at(material, "material"), keep_stiffness);
+        const auto db = load_database(database, printer);
+        return bind_material(*db, to_design(design, "design", db.get()), db->at(material, "material"),
+                             keep_stiffness);
       },
       py::arg("design"), py::arg("material"), py::kw_only(), py::arg("keep_stiffness") = false,
       py::arg("database") = py::none(), py::arg("printer") = py::none(),

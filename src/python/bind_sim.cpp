@@ -61,7 +61,8 @@ class ArrayRecorder : public TrajectoryObserver {
   std::vector<double> time_, body_, torque_, segment_, joints_;
 };
 
-py::dict simulate_design(const FinDesign& design, bool trajectory, double sample_interval_s) {
+py::dict simulate_design(const FinDesign& design, bool trajectory, double sample_interval_s,
+                         const MaterialDatabase& db) {
   if (!(sample_interval_s >= 0))
     throw InputError("sample_interval_s: " + std::to_string(sample_interval_s) +
                      " is out of range (expected >= 0 s; 0 is every step)");
@@ -78,8 +79,7 @@ py::dict simulate_design(const FinDesign& design, bool trajectory, double sample
   if (design.calibration)  // as the CLI: a calibrated prediction with its interval
     without_gil([&] {
       ThreadPool pool(resolve_thread_count(0));
-      j["steady_speed_95_cm_s"] =
-          speed_interval_to_json(predict_speed_interval(default_material_database(), design, pool));
+      j["steady_speed_95_cm_s"] = speed_interval_to_json(predict_speed_interval(db, design, pool));
     });
   py::dict d = from_json(j);
   if (trajectory) d["trajectory"] = recorder.arrays();
@@ -128,7 +128,7 @@ py::dict sweep_design(const FinDesign& base, const std::vector<double>& moduli, 
   for (py::ssize_t i = 0; i < n; ++i) {
     const SweepPoint& p = all.points[i];
     FinDef fin = base.fin;
-    fin.youngs_modulus_pa = p.modulus_pa;
+    fin.material.youngs_modulus_pa = p.modulus_pa;
     e.mutable_at(i) = p.modulus_pa * 1e-9;
     k.mutable_at(i) = fin_stiffness(fin);
     v.mutable_at(i) = p.speed_cm_s;
@@ -180,14 +180,20 @@ void bind_sim(py::module_& m) {
            py::arg("values") = py::none(),
            "A dict in the design file's keys (unknown keys are refused), or None for the built-in paper fin.")
       .def_static(
-          "from_file", [](const py::object& path) { return read_design_file(to_path(path, "path")); },
-          py::arg("path"), "Reads and validates a design file (JSON).")
+          "from_file",
+          [](const py::object& path, const py::object& database, const py::object& printer) {
+            return read_design_file(to_path(path, "path"), load_database(database, printer).get());
+          },
+          py::arg("path"), py::kw_only(), py::arg("database") = py::none(), py::arg("printer") = py::none(),
+          "Reads and validates a design file (JSON); material codes are looked up in the database.")
       .def_static(
           "from_dict",
-          [](const py::dict& values, const std::string& source) {
-            return design_from_json(to_json(values, source), source);
+          [](const py::dict& values, const std::string& source, const py::object& database,
+             const py::object& printer) {
+            return design_from_json(to_json(values, source), source, load_database(database, printer).get());
           },
-          py::arg("values"), py::arg("source") = "design",
+          py::arg("values"), py::arg("source") = "design", py::kw_only(), py::arg("database") = py::none(),
+          py::arg("printer") = py::none(),
           "Reads and validates a dict in the design file's keys; errors name `source`.")
       .def(
           "to_dict", [](const FinDesign& d) { return from_json(design_to_json(d)); },
@@ -197,7 +203,7 @@ void bind_sim(py::module_& m) {
           [](const FinDesign& d, const py::dict& changes) {
             nlohmann::json j = design_to_json(d);
             j.merge_patch(to_json(changes, "changes"));
-            return design_from_json(j, "changes");
+            return design_from_json(j, "changes", &default_material_database());
           },
           py::arg("changes"),
           "A copy with some keys changed, e.g. d.updated({'fin': {'youngs_modulus_gpa': 0.5}}); validated.")
@@ -211,17 +217,19 @@ void bind_sim(py::module_& m) {
       .def("__repr__", [](const FinDesign& d) {
         return "<finforge.Design " + std::to_string(d.fin.length_m * 100) + " cm x " +
                std::to_string(d.fin.height_m * 100) + " cm, E " +
-               std::to_string(d.fin.youngs_modulus_pa * 1e-9) + " GPa, " + std::to_string(d.fin.segments) +
-               " segments>";
+               std::to_string(d.fin.material.youngs_modulus_pa * 1e-9) + " GPa, " +
+               std::to_string(d.fin.segments) + " segments>";
       });
 
   m.def(
       "simulate",
-      [](const py::object& design, bool trajectory, double sample_interval_s) {
-        return simulate_design(to_design(design), trajectory, sample_interval_s);
+      [](const py::object& design, bool trajectory, double sample_interval_s, const py::object& database,
+         const py::object& printer) {
+        const auto db = load_database(database, printer);
+        return simulate_design(to_design(design, "design", db.get()), trajectory, sample_interval_s, *db);
       },
       py::arg("design") = py::none(), py::arg("trajectory") = false, py::arg("sample_interval_s") = 0.0,
-      kSimulateDoc);
+      py::kw_only(), py::arg("database") = py::none(), py::arg("printer") = py::none(), kSimulateDoc);
   m.def(
       "sweep",
       [](const py::object& design, const py::object& moduli_gpa, const py::object& modulus_range,
@@ -243,11 +251,20 @@ void bind_sim(py::module_& m) {
       "sweep(), steady_speed_cm_s NaN.");
 }
 
-FinDesign to_design(const py::handle& o, const std::string& field) {
+std::shared_ptr<const MaterialDatabase> load_database(const py::object& database, const py::object& printer) {
+  if (database.is_none() && printer.is_none()) return shared_default_material_database();
+  return std::make_shared<const MaterialDatabase>(
+      read_material_database(database.is_none() ? "" : to_path(database, "database"),
+                             printer.is_none() ? "" : to_path(printer, "printer")));
+}
+
+FinDesign to_design(const py::handle& o, const std::string& field, const MaterialCatalogue* db) {
+  if (db == nullptr) db = &default_material_database();
   if (o.is_none()) return FinDesign{};
   if (py::isinstance<FinDesign>(o)) return o.cast<FinDesign>();
-  if (py::isinstance<py::dict>(o)) return design_from_json(to_json(o, field), field);
-  if (py::isinstance<py::str>(o) || py::hasattr(o, "__fspath__")) return read_design_file(to_path(o, field));
+  if (py::isinstance<py::dict>(o)) return design_from_json(to_json(o, field), field, db);
+  if (py::isinstance<py::str>(o) || py::hasattr(o, "__fspath__"))
+    return read_design_file(to_path(o, field), db);
   throw InputError(field + ": a " + py::type::of(o).attr("__name__").cast<std::string>() +
                    " is not a design (expected finforge.Design, a dict or a design file's path)");
 }

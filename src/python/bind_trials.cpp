@@ -23,7 +23,8 @@ namespace {
 
 // The plan reads design files, and plan.json names them: a Design or dict given here is first written
 // to OUT/designs/<name>.json (<name>: the dict key, or fin<k>).
-std::vector<std::string> design_files(const py::object& designs, const std::string& out) {
+std::vector<std::string> design_files(const py::object& designs, const std::string& out,
+                                      const MaterialDatabase& db) {
   std::vector<std::pair<std::string, py::object>> named;
   if (py::isinstance<py::dict>(designs)) {
     for (const auto& [k, v] : designs.cast<py::dict>())
@@ -39,7 +40,7 @@ std::vector<std::string> design_files(const py::object& designs, const std::stri
       files.push_back(to_path(d, "designs[" + name + "]"));
       continue;
     }
-    const FinDesign design = to_design(d, "designs[" + name + "]");
+    const FinDesign design = to_design(d, "designs[" + name + "]", &db);
     fs::create_directories(fs::path(out) / "designs");
     files.push_back((fs::path(out) / "designs" / (name + ".json")).string());
     write_design_file(files.back(), design);
@@ -47,13 +48,14 @@ std::vector<std::string> design_files(const py::object& designs, const std::stri
   return files;
 }
 
-py::dict plan(const py::object& designs, const py::object& out_object, const TrialPlanDef& def) {
+py::dict plan(const py::object& designs, const py::object& out_object, const TrialPlanDef& def,
+              const MaterialDatabase& db) {
   const std::string out = to_path(out_object, "out");
   validate(def);
-  const std::vector<std::string> files = design_files(designs, out);
+  const std::vector<std::string> files = design_files(designs, out, db);
   TrialPlan p;
   without_gil([&] {
-    p = make_trial_plan(files, def, default_material_database());
+    p = make_trial_plan(files, def, db);
     write_trial_plan(p, out);
   });
   py::dict d = from_json(plan_to_json(p));
@@ -76,9 +78,9 @@ py::dict power(double difference_cm_s, double sd_cm_s) {
 }
 
 py::dict analyze(const py::object& plan_object, const py::object& sheet_object, const py::object& out_object,
-                 const AnalysisOptions& options) {
+                 const AnalysisOptions& options, const MaterialDatabase& db) {
   const std::string plan_file = to_path(plan_object, "plan"), sheet_file = to_path(sheet_object, "sheet");
-  const TrialPlan p = plan_from_json(read_json_file(plan_file), plan_file);
+  const TrialPlan p = plan_from_json(read_json_file(plan_file), plan_file, &db);
   std::ifstream in(sheet_file, std::ios::binary);
   if (!in) throw InputError(sheet_file + ": cannot be read (expected the filled plan.csv)");
   std::ostringstream text;
@@ -102,8 +104,11 @@ void bind_next(py::module_& m) {
       "next",
       [](const py::object& calibrated, const py::object& out, int fins,
          const std::vector<std::string>& resins, const std::vector<double>& thicknesses_mm, int replicates,
-         double sd_cm_s, bool random, std::uint64_t seed, int threads) {
-        const FinDesign model = to_design(calibrated, "calibrated");
+         double sd_cm_s, bool random, std::uint64_t seed, int threads, const py::object& database,
+         const py::object& printer) {
+        const std::shared_ptr<const MaterialDatabase> database_ptr = load_database(database, printer);
+        const MaterialDatabase& db = *database_ptr;
+        const FinDesign model = to_design(calibrated, "calibrated", &db);
         if (!model.calibration)
           throw InputError(
               "calibrated: calibration: missing (expected the calibrated.json of trials analyze)");
@@ -124,7 +129,6 @@ void bind_next(py::module_& m) {
         def.threads = threads;
         validate(def);
         without_gil([&] {
-          const MaterialDatabase& db = default_material_database();
           write_next_fins(choose_next_fins(db, model, printable_candidates(db, model, o), o), def, db, dir);
         });
         return from_json(read_json_file((fs::path(dir) / "next.json").string()));
@@ -132,7 +136,7 @@ void bind_next(py::module_& m) {
       py::arg("calibrated"), py::kw_only(), py::arg("out"), py::arg("fins") = 3,
       py::arg("resins") = std::vector<std::string>{}, py::arg("thicknesses_mm") = std::vector<double>{},
       py::arg("replicates") = 5, py::arg("sd_cm_s") = 0.3, py::arg("random") = false, py::arg("seed") = 1,
-      py::arg("threads") = 0,
+      py::arg("threads") = 0, py::arg("database") = py::none(), py::arg("printer") = py::none(),
       R"(Which fins to print next (the CLI's `finforge trials next`): the predicted optimum, then greedy
 D-optimal picks on the calibrated coefficients, from every material of the resin pair (default: the
 calibrated fin's and the tab's) at each thickness (default 1, 1.5, 2 mm). Writes the picks' designs,
@@ -148,7 +152,8 @@ void bind_trials(py::module_& parent) {
   m.def(
       "plan",
       [](const py::object& designs, const py::object& out, int replicates, std::uint64_t seed,
-         double distance_m, double settle_s, double sd_cm_s, int threads, bool blind) {
+         double distance_m, double settle_s, double sd_cm_s, int threads, bool blind,
+         const py::object& database, const py::object& printer) {
         TrialPlanDef def;
         def.replicates = replicates;
         def.seed = seed;
@@ -157,11 +162,12 @@ void bind_trials(py::module_& parent) {
         def.assumed_sd_m_s = sd_cm_s / 100.0;
         def.threads = threads;
         def.blind = blind;
-        return plan(designs, out, def);
+        return plan(designs, out, def, *load_database(database, printer));
       },
       py::arg("designs"), py::kw_only(), py::arg("out"), py::arg("replicates") = 5, py::arg("seed") = 1,
       py::arg("distance_m") = 1.0, py::arg("settle_s") = 20.0, py::arg("sd_cm_s") = 0.3,
-      py::arg("threads") = 0, py::arg("blind") = true,
+      py::arg("threads") = 0, py::arg("blind") = true, py::arg("database") = py::none(),
+      py::arg("printer") = py::none(),
       R"(A randomised complete block trial plan (the CLI's `finforge trials plan`), written to `out`.
 
 designs: a list of design files or Designs (bound to materials), or a dict name -> design.
@@ -177,18 +183,19 @@ plus warnings.)");
   m.def(
       "analyze",
       [](const py::object& plan, const py::object& sheet, const py::object& out, bool calibrate,
-         bool fit_thrust, const std::string& coefficients, int threads) {
+         bool fit_thrust, const std::string& coefficients, int threads, const py::object& database,
+         const py::object& printer) {
         check_calibration_model(coefficients, "coefficients");
         AnalysisOptions o;
         o.calibrate = calibrate;
         o.fit_thrust = fit_thrust;
         o.coefficients = coefficients;
         o.threads = threads;
-        return analyze(plan, sheet, out, o);
+        return analyze(plan, sheet, out, o, *load_database(database, printer));
       },
       py::arg("plan"), py::arg("sheet"), py::kw_only(), py::arg("out") = py::none(),
       py::arg("calibrate") = true, py::arg("fit_thrust") = false, py::arg("coefficients") = "drag",
-      py::arg("threads") = 0,
+      py::arg("threads") = 0, py::arg("database") = py::none(), py::arg("printer") = py::none(),
       R"(Analyse a filled sheet against its plan (the CLI's `finforge trials analyze`).
 
 plan: plan.json; sheet: the filled plan.csv; out: default analysis/ beside the plan.

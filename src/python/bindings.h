@@ -4,8 +4,10 @@
 #include <pybind11/pybind11.h>
 
 #include <functional>
+#include <memory>
 #include <optional>
 
+#include "materials/material_database.h"
 #include "sim/fin_design.h"
 
 namespace finforge::python {
@@ -17,7 +19,14 @@ void bind_export(pybind11::module_& m);     // export
 void bind_trials(pybind11::module_& m);     // trials.plan/power/analyze
 
 // A Design object, a dict in the design file's keys, or a path to a design file; None: the default fin.
-FinDesign to_design(const pybind11::handle& object, const std::string& field = "design");
+// Material codes are read in `db` (the module, an entry point, defaults to the embedded database).
+FinDesign to_design(const pybind11::handle& object, const std::string& field = "design",
+                    const MaterialCatalogue* db = nullptr);
+
+// The `database=` and `printer=` arguments every verb takes (the CLI's --database, --printer): the
+// embedded Connex350 set when both are None.
+std::shared_ptr<const MaterialDatabase> load_database(const pybind11::object& database,
+                                                      const pybind11::object& printer);
 
 // Runs `body` with the GIL released. A Python exception raised where `body` calls back into Python
 // (a progress callback, Ctrl-C seen by check_signals) unwinds the C++ and is re-raised here.

@@ -1,6 +1,7 @@
 #include "sim/design_io.h"
 
 #include <numbers>
+#include <sstream>
 
 #include "core/json_reader.h"
 #include "core/units.h"
@@ -24,8 +25,48 @@ void read_object_list(JsonObjectReader& r, const std::string& key, ReadFn read) 
   }
 }
 
+// A value given beside a material code must lie in that code's published range (a relative 1e-9 for the
+// file's own rounding of a nominal value written at a bound).
+void check_in_range(const std::string& field, double value, double lo, double hi, double to_file,
+                    const std::string& unit, const std::string& code) {
+  if (!(hi > 0.0) || (value >= lo * (1 - 1e-9) && value <= hi * (1 + 1e-9))) return;
+  std::ostringstream msg;
+  msg << field << ": " << value * to_file << " is outside " << code << "'s range (expected " << lo * to_file
+      << " .. " << hi * to_file << " " << unit << ", or no value: the database's)";
+  throw InputError(msg.str());
+}
+
+// The material of a fin or band: a code takes every property from the catalogue, and a value given beside
+// it must lie in the code's range; with no code, the values given over `inherited` (the fin's, for a band).
+// Without a catalogue a code is only a name, and then its modulus must be given.
+FinMaterial read_material(JsonObjectReader& r, const FinMaterial& inherited,
+                          const MaterialCatalogue* catalogue) {
+  FinMaterial m = inherited;
+  std::string code;
+  if (r.string("material", code) && code.empty()) {
+    m = FinMaterial{"", m.youngs_modulus_pa, m.density_kg_m3, m.poisson_ratio, m.loss_factor};  // no code
+  } else if (!code.empty()) {
+    if (catalogue != nullptr)
+      m = catalogue->fin_material(code, r.field("material"));
+    else if (r.child("youngs_modulus_gpa") == nullptr)
+      throw InputError(r.field("material") + ": '" + code +
+                       "' with no youngs_modulus_gpa and no materials database to look it up (expected a "
+                       "modulus beside the code, or a reader given the database)");
+    m.code = code;
+  }
+  const double lo = m.modulus_min_pa, hi = m.modulus_max_pa;
+  if (r.number("youngs_modulus_gpa", m.youngs_modulus_pa, 1e9))
+    check_in_range(r.field("youngs_modulus_gpa"), m.youngs_modulus_pa, lo, hi, 1e-9, "GPa", m.code);
+  if (r.number("density_kg_m3", m.density_kg_m3))
+    check_in_range(r.field("density_kg_m3"), m.density_kg_m3, m.density_min_kg_m3, m.density_max_kg_m3, 1.0,
+                   "kg/m^3", m.code);
+  r.number("poisson_ratio", m.poisson_ratio);
+  r.number("loss_factor", m.loss_factor);
+  return m;
+}
+
 // The planform's control points and the material bands; a band's unset properties are the fin's.
-void read_shape_lists(JsonObjectReader& r, FinDef& fin) {
+void read_shape_lists(JsonObjectReader& r, FinDef& fin, const MaterialCatalogue* catalogue) {
   read_object_list(r, "span_profile", [&](JsonObjectReader& p) {
     SpanPoint point{0.0, fin.height_m};
     p.number("chord_fraction", point.chord_fraction);
@@ -33,34 +74,25 @@ void read_shape_lists(JsonObjectReader& r, FinDef& fin) {
     fin.span_profile.push_back(point);
   });
   read_object_list(r, "bands", [&](JsonObjectReader& b) {
-    FinBand band{
-        1.0, fin.youngs_modulus_pa, fin.density_kg_m3, fin.poisson_ratio, fin.loss_factor, fin.material_code};
+    FinBand band{1.0, fin.material};
     b.number("end_fraction", band.end_fraction);
-    b.number("youngs_modulus_gpa", band.youngs_modulus_pa, 1e9);
-    b.number("density_kg_m3", band.density_kg_m3);
-    b.number("poisson_ratio", band.poisson_ratio);
-    b.number("loss_factor", band.loss_factor);
-    b.string("material", band.material_code);
+    band.material = read_material(b, fin.material, catalogue);
     fin.bands.push_back(band);
   });
 }
 
-void read_fin(JsonObjectReader& r, FinDef& fin) {
+void read_fin(JsonObjectReader& r, FinDef& fin, const MaterialCatalogue* catalogue) {
   r.number("length_cm", fin.length_m, 1e-2);
   r.number("height_cm", fin.height_m, 1e-2);
   r.number("thickness_mm", fin.thickness_m, 1e-3);
-  r.number("youngs_modulus_gpa", fin.youngs_modulus_pa, 1e9);
-  r.number("density_kg_m3", fin.density_kg_m3);
+  fin.material = read_material(r, fin.material, catalogue);
   r.integer("segments", fin.segments);
   r.number("damping_time_ms", fin.damping_time_s, 1e-3);
-  r.string("material", fin.material_code);
-  r.number("poisson_ratio", fin.poisson_ratio);
-  r.number("loss_factor", fin.loss_factor);
   // Given, a tip thickness must be one (0 would be a knife edge); absent, the fin is not tapered.
   if (r.number("tip_thickness_mm", fin.tip_thickness_m, 1e-3) && !(fin.tip_thickness_m > 0.0))
     throw InputError(r.field("tip_thickness_mm") + ": " + std::to_string(fin.tip_thickness_m * 1e3) +
                      " is out of range (expected 0.001 .. 50 mm: a tip the printer can make)");
-  read_shape_lists(r, fin);
+  read_shape_lists(r, fin, catalogue);
   r.reject_unknown_keys();
 }
 
@@ -126,12 +158,13 @@ void write_shape(const FinDef& fin, nlohmann::json& j) {
   if (fin.bands.empty()) return;
   j["bands"] = nlohmann::json::array();
   for (const auto& b : fin.bands) {
+    const FinMaterial& m = b.material;
     nlohmann::json band = {{"end_fraction", b.end_fraction},
-                           {"youngs_modulus_gpa", in_file_units(b.youngs_modulus_pa, 1e-9, 1e9)},
-                           {"density_kg_m3", b.density_kg_m3}};
-    if (b.poisson_ratio > 0) band["poisson_ratio"] = b.poisson_ratio;
-    if (b.loss_factor > 0) band["loss_factor"] = b.loss_factor;
-    if (!b.material_code.empty()) band["material"] = b.material_code;
+                           {"youngs_modulus_gpa", in_file_units(m.youngs_modulus_pa, 1e-9, 1e9)},
+                           {"density_kg_m3", m.density_kg_m3}};
+    if (m.poisson_ratio > 0) band["poisson_ratio"] = m.poisson_ratio;
+    if (m.loss_factor > 0) band["loss_factor"] = m.loss_factor;
+    if (!m.code.empty()) band["material"] = m.code;
     j["bands"].push_back(band);
   }
 }
@@ -144,11 +177,13 @@ HydroDistribution parse_hydro_distribution(const std::string& text, const std::s
   throw InputError(field + ": '" + text + "' is not known (expected lumped or distributed)");
 }
 
-FinDesign design_from_json(const nlohmann::json& document, const std::string& source) {
+FinDesign design_from_json(const nlohmann::json& document, const std::string& source,
+                           const MaterialCatalogue* catalogue) {
   FinDesign design;
   JsonObjectReader top(document, source);
   top.string("description", design.description);
-  read_section(top, "fin", source, design.fin, read_fin);
+  read_section(top, "fin", source, design.fin,
+               [&](JsonObjectReader& r, FinDef& fin) { read_fin(r, fin, catalogue); });
   read_section(top, "gait", source, design.gait, read_gait);
   read_section(top, "body", source, design.body, read_body);
   read_section(top, "water", source, design.water, read_water);
@@ -162,8 +197,8 @@ FinDesign design_from_json(const nlohmann::json& document, const std::string& so
   return design;
 }
 
-FinDesign read_design_file(const std::string& path) {
-  return design_from_json(read_json_file(path), path);
+FinDesign read_design_file(const std::string& path, const MaterialCatalogue* catalogue) {
+  return design_from_json(read_json_file(path), path, catalogue);
 }
 
 nlohmann::json design_to_json(const FinDesign& d) {
@@ -172,13 +207,13 @@ nlohmann::json design_to_json(const FinDesign& d) {
   j["fin"] = {{"length_cm", in_file_units(d.fin.length_m, 100.0, 1e-2)},
               {"height_cm", in_file_units(d.fin.height_m, 100.0, 1e-2)},
               {"thickness_mm", in_file_units(d.fin.thickness_m, 1000.0, 1e-3)},
-              {"youngs_modulus_gpa", in_file_units(d.fin.youngs_modulus_pa, 1e-9, 1e9)},
-              {"density_kg_m3", d.fin.density_kg_m3},
+              {"youngs_modulus_gpa", in_file_units(d.fin.material.youngs_modulus_pa, 1e-9, 1e9)},
+              {"density_kg_m3", d.fin.material.density_kg_m3},
               {"segments", d.fin.segments},
               {"damping_time_ms", in_file_units(d.fin.damping_time_s, 1000.0, 1e-3)}};
-  if (!d.fin.material_code.empty()) j["fin"]["material"] = d.fin.material_code;
-  if (d.fin.poisson_ratio > 0) j["fin"]["poisson_ratio"] = d.fin.poisson_ratio;
-  if (d.fin.loss_factor > 0) j["fin"]["loss_factor"] = d.fin.loss_factor;
+  if (!d.fin.material.code.empty()) j["fin"]["material"] = d.fin.material.code;
+  if (d.fin.material.poisson_ratio > 0) j["fin"]["poisson_ratio"] = d.fin.material.poisson_ratio;
+  if (d.fin.material.loss_factor > 0) j["fin"]["loss_factor"] = d.fin.material.loss_factor;
   write_shape(d.fin, j["fin"]);
   j["gait"] = {{"frequency_hz", d.gait.frequency_hz},
                {"amplitude_deg", in_file_units(d.gait.amplitude_rad, 1.0 / kDegToRad, kDegToRad)},

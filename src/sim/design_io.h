@@ -3,8 +3,10 @@
 // {
 //   "description": "...",
 //   "fin":   {"length_cm", "height_cm", "thickness_mm", "youngs_modulus_gpa", "density_kg_m3",
-//             "segments", "damping_time_ms", "material",
-//              "poisson_ratio", "loss_factor"},
+//             "segments", "damping_time_ms", "material", "poisson_ratio", "loss_factor",
+//             "tip_thickness_mm", "span_profile": [{"chord_fraction", "span_cm"}],
+//             "bands": [{"end_fraction", "material", "youngs_modulus_gpa", "density_kg_m3",
+//                        "poisson_ratio", "loss_factor"}]},
 //   "gait":  {"frequency_hz", "amplitude_deg", "bias_deg", "servo_torque_limit_n_m", "servo_gain_1_s"},
 //   "body":  {"length_cm", "mass_kg", "yaw_inertia_kg_m2", "wetted_area_cm2", "lateral_area_cm2",
 //             "surge_drag_coefficient", "sway_drag_coefficient", "yaw_drag_coefficient_n_m_s2",
@@ -23,9 +25,12 @@
 
 namespace finforge {
 
-// Reads and validates. `source` names the file in error messages.
-FinDesign design_from_json(const nlohmann::json& document, const std::string& source);
-FinDesign read_design_file(const std::string& path);
+// Reads and validates. `source` names the file in error messages. A material code takes its properties
+// from `catalogue` (the materials database, passed by the caller); with none, a code is only a name and
+// its modulus must be given beside it.
+FinDesign design_from_json(const nlohmann::json& document, const std::string& source,
+                           const MaterialCatalogue* catalogue);
+FinDesign read_design_file(const std::string& path, const MaterialCatalogue* catalogue);
 
 // "lumped" or "distributed"; anything else is an InputError naming `field`.
 HydroDistribution parse_hydro_distribution(const std::string& text, const std::string& field);

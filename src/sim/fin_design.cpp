@@ -6,7 +6,6 @@
 
 #include "core/error.h"
 #include "sim/calibration.h"
-#include "sim/fin_shape.h"
 
 namespace finforge {
 namespace {
@@ -40,16 +39,16 @@ void validate_fin_and_gait(const FinDesign& d) {
   require_range("fin.length_cm", d.fin.length_m, 100.0, 0.5, 100.0, "cm");
   require_range("fin.height_cm", d.fin.height_m, 100.0, 0.2, 50.0, "cm");
   require_range("fin.thickness_mm", d.fin.thickness_m, 1000.0, 0.001, 50.0, "mm");
-  require_range("fin.youngs_modulus_gpa", d.fin.youngs_modulus_pa, 1e-9, 1e-6, 1000.0, "GPa");
-  require_range("fin.density_kg_m3", d.fin.density_kg_m3, 1.0, 100.0, 20000.0, "kg/m^3");
+  require_range("fin.youngs_modulus_gpa", d.fin.material.youngs_modulus_pa, 1e-9, 1e-6, 1000.0, "GPa");
+  require_range("fin.density_kg_m3", d.fin.material.density_kg_m3, 1.0, 100.0, 20000.0, "kg/m^3");
   if (d.fin.segments < 1 || d.fin.segments > 50)
     reject("fin.segments", d.fin.segments, "an integer in 1..50");
   if (!(d.fin.damping_time_s >= 0.0) || d.fin.damping_time_s > 1.0)
     reject("fin.damping_time_ms", d.fin.damping_time_s * 1000.0, "0 .. 1000 ms");
-  if (!(d.fin.poisson_ratio >= 0.0) || d.fin.poisson_ratio > 0.49)
-    reject("fin.poisson_ratio", d.fin.poisson_ratio, "0 .. 0.49");
-  if (!(d.fin.loss_factor >= 0.0) || d.fin.loss_factor > 2.0)
-    reject("fin.loss_factor", d.fin.loss_factor, "0 .. 2");
+  if (!(d.fin.material.poisson_ratio >= 0.0) || d.fin.material.poisson_ratio > 0.49)
+    reject("fin.poisson_ratio", d.fin.material.poisson_ratio, "0 .. 0.49");
+  if (!(d.fin.material.loss_factor >= 0.0) || d.fin.material.loss_factor > 2.0)
+    reject("fin.loss_factor", d.fin.material.loss_factor, "0 .. 2");
   validate_fin_shape(d.fin);
 
   require_range("gait.frequency_hz", d.gait.frequency_hz, 1.0, 0.01, 20.0, "Hz");
@@ -106,11 +105,6 @@ void validate(const FinDesign& d) {
   if (d.calibration) validate(*d.calibration);
 }
 
-double plate_modulus(const FinDef& fin) {
-  const double nu = fin.poisson_ratio;
-  return nu > 0.0 ? fin.youngs_modulus_pa / (1.0 - nu * nu) : fin.youngs_modulus_pa;
-}
-
 double fin_stiffness(const FinDef& fin) {
   if (is_shaped(fin))
     return is_uniform(fin) ? fin_stiffness(uniform_equivalent(fin)) : shaped_fin_stiffness(fin);
@@ -119,8 +113,7 @@ double fin_stiffness(const FinDef& fin) {
 }
 
 double retardation_time_s(const FinDesign& d) {
-  return d.fin.loss_factor > 0.0 ? d.fin.loss_factor / (2.0 * std::numbers::pi * d.gait.frequency_hz)
-                                 : d.fin.damping_time_s;
+  return retardation_time_s(d.fin.material, d.gait.frequency_hz, d.fin.damping_time_s);
 }
 
 double joint_stiffness(const FinDef& fin) {
@@ -134,7 +127,7 @@ double added_mass_per_length(const FinDef& fin, const WaterDef& water) {
 
 double fin_mass(const FinDef& fin) {
   if (is_shaped(fin)) return is_uniform(fin) ? fin_mass(uniform_equivalent(fin)) : shaped_fin_mass(fin);
-  return fin.density_kg_m3 * fin.length_m * fin.height_m * fin.thickness_m;
+  return fin.material.density_kg_m3 * fin.length_m * fin.height_m * fin.thickness_m;
 }
 
 }  // namespace finforge

@@ -2,9 +2,12 @@
 // command line carry units in their names ("length_cm") or suffixes ("8cm").
 #pragma once
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
+
+#include "sim/fin_material.h"
 
 namespace finforge {
 
@@ -22,30 +25,22 @@ struct SpanPoint {
 
 // A band of the chord made of one material: from the previous band's end (0 for the first) to its own.
 struct FinBand {
-  double end_fraction = 1.0;         // (previous end, 1]; the last band ends at 1
-  double youngs_modulus_pa = 1.9e9;  // E, Pa; as FinDef
-  double density_kg_m3 = 1170.0;     // kg/m^3; as FinDef
-  double poisson_ratio = 0.0;        // 0: not known
-  double loss_factor = 0.0;          // 0: the fin's damping time holds
-  std::string material_code;         // "" = none
+  double end_fraction = 1.0;  // (previous end, 1]; the last band ends at 1
+  FinMaterial material;       // as FinDef's
 };
 
 // The caudal fin: a plate split into equal rigid segments joined by passive springs. A rectangle of one
 // material unless a span profile, a tip thickness or bands say otherwise (a shaped, graded fin).
 struct FinDef {
-  double length_m = 0.08;            // chord from the servo to the trailing edge, m; > 0 (paper: 8 cm)
-  double height_m = 0.025;           // span d, m; > 0 (paper: 2.5 cm)
-  double thickness_m = 0.001;        // h, m; > 0 (paper's printed fins: 1 mm)
-  double youngs_modulus_pa = 1.9e9;  // E, Pa; > 0 (paper's simulated optimum: 1.9 GPa)
-  double density_kg_m3 = 1170.0;     // plate density, kg/m^3; > 0 (PolyJet Vero: 1.17-1.18 g/cm^3)
-  int segments = 3;                  // N rigid segments, 1..50 (paper: 3); N - 1 passive joints
-  double damping_time_s = 0.01;      // Kelvin-Voigt retardation time tau, s; >= 0: joint c = tau k.
-                                     // 10 ms is a loss factor of ~0.06 at 0.9 Hz, typical of glassy polymers
-  std::string material_code;         // printable material bound to the fin ("" = none); see materials/
-  // Set when a material is bound (0: not known, the defaults above hold):
-  double poisson_ratio = 0.0;  // nu, 0 .. 0.49; > 0: the plate bends with E / (1 - nu^2)
-  double loss_factor = 0.0;    // tan delta near the beat frequency, 0 .. 2; > 0: replaces damping_time_s
-                               // by tau = loss_factor / (2 pi f) at the gait's frequency f
+  double length_m = 0.08;        // chord from the servo to the trailing edge, m; > 0 (paper: 8 cm)
+  double height_m = 0.025;       // span d, m; > 0 (paper: 2.5 cm)
+  double thickness_m = 0.001;    // h, m; > 0 (paper's printed fins: 1 mm)
+  FinMaterial material;          // E, density, nu, loss factor and code (fin_material.h); a bound
+                                 // material's loss factor replaces damping_time_s by
+                                 // tau = loss_factor / (2 pi f) at the gait's frequency f
+  int segments = 3;              // N rigid segments, 1..50 (paper: 3); N - 1 passive joints
+  double damping_time_s = 0.01;  // Kelvin-Voigt retardation time tau, s; >= 0: joint c = tau k.
+                                 // 10 ms is a loss factor of ~0.06 at 0.9 Hz, typical of glassy polymers
   // Shape and grading (each optional):
   std::vector<SpanPoint> span_profile;  // empty: the span is height_m everywhere; else 2..8 points from
                                         // chord fraction 0 to 1, piecewise linear between them
@@ -128,8 +123,10 @@ constexpr double kMaxSteps = 1e7;
 // physical range (fin_design.cpp lists them; the README's design-file section too).
 void validate(const FinDesign& design);
 
-// The modulus the plate bends with: E / (1 - nu^2) when the bound material's Poisson ratio is known, else E.
-double plate_modulus(const FinDef& fin);
+// The modulus the plate bends with: the fin material's (fin_material.h).
+inline double plate_modulus(const FinDef& fin) {
+  return plate_modulus(fin.material);
+}
 
 // K_s = E d h^3 / (12 l), N m: the fin's bending stiffness over its whole length (the paper's Eq. 3), with
 // the plate modulus for E. A shaped or graded fin: 1 / integral of ds / (E I(s)) over the chord.
@@ -150,10 +147,14 @@ double added_mass_per_length(const FinDef& fin, const WaterDef& water);
 // The mass of the fin plate, kg (integrated over the planform, thickness and bands when shaped).
 double fin_mass(const FinDef& fin);
 
-// True when the span, thickness and material are the same along the whole chord: the fin is the paper's
-// rectangle, simulated with exactly the scalar formulas above (whatever its profile or bands say; see
-// fin_shape.h for the rest).
+// The chord queries (fin_geometry.cpp), asked here and nowhere else. A fin is
+//   shaped:  a profile, a taper or bands are given (even if they describe a rectangle of one material);
+//   uniform: the span, thickness and material are the same along the whole chord, so it is the paper's
+//            rectangle, simulated with exactly the scalar formulas above (whatever its lists say);
+//   graded:  it has bands and is not uniform: its bands, not one bound material, are what is printed.
+bool is_shaped(const FinDef& fin);
 bool is_uniform(const FinDef& fin);
+bool is_graded(const FinDef& fin);
 // The span d(s), thickness h(s) and band at a chord fraction s in [0, 1].
 double span_at(const FinDef& fin, double chord_fraction);
 double thickness_at(const FinDef& fin, double chord_fraction);
@@ -161,5 +162,16 @@ double thickness_at(const FinDef& fin, double chord_fraction);
 FinBand band_at(const FinDef& fin, double chord_fraction);
 // The span at the trailing edge, which the tip force uses.
 double trailing_edge_span(const FinDef& fin);
+// A uniform fin's plain equivalent: the rectangle of its one span, thickness and band material.
+FinDef uniform_equivalent(const FinDef& fin);
+// The integral over chord fractions [a, b] of f(s) ds: 5-point Gauss-Legendre on each piece between the
+// profile's points and the boundaries of bands that differ, split four times (exact for the polynomials
+// of masses and inertias; 1 / (d h^3) to ~1e-9).
+double chord_integral(const FinDef& fin, double a, double b, const std::function<double(double)>& f);
+// K_s and the plate mass of a fin that is not uniform, integrated along the chord.
+double shaped_fin_stiffness(const FinDef& fin);
+double shaped_fin_mass(const FinDef& fin);
+// Throws InputError for a malformed profile, taper or band list ("fin.span_profile[1].chord_fraction").
+void validate_fin_shape(const FinDef& fin);
 
 }  // namespace finforge

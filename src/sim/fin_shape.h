@@ -1,5 +1,6 @@
-// The per-segment properties of a fin chain: masses, inertias, joint stiffnesses and damping, from the
-// planform d(s), the thickness h(s) and the material bands under each segment (docs/shaped-fins.md).
+// The fin's segment chain, the one thing built here: per-segment masses, inertias, joint stiffnesses and
+// damping from the chord queries of fin_design.h (the planform d(s), the thickness h(s) and the bands
+// under each segment; docs/shaped-fins.md).
 // A uniform fin gets exactly the scalar formulas of fin_design.h, so the paper's rectangle is unchanged.
 #pragma once
 
@@ -21,16 +22,5 @@ struct FinChain {
 };
 
 FinChain fin_chain(const FinDesign& design);
-
-// True when a profile, a taper or bands are given (even if they describe a rectangle of one material).
-bool is_shaped(const FinDef& fin);
-// A uniform fin's plain equivalent: the rectangle of its one span, thickness and band material.
-FinDef uniform_equivalent(const FinDef& fin);
-// K_s and the plate mass of a fin that is not uniform, integrated along the chord.
-double shaped_fin_stiffness(const FinDef& fin);
-double shaped_fin_mass(const FinDef& fin);
-
-// Throws InputError for a malformed profile, taper or band list ("fin.span_profile[1].chord_fraction").
-void validate_fin_shape(const FinDef& fin);
 
 }  // namespace finforge

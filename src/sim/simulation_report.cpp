@@ -31,12 +31,12 @@ std::string result_summary(const FinDesign& d, const SimulationResult& r) {
     s << "fin " << d.fin.length_m * 100 << " cm chord, span " << span_at(d.fin, 0.0) * 100 << " -> "
       << trailing_edge_span(d.fin) * 100 << " cm, thickness " << thickness_at(d.fin, 0.0) * 1000 << " -> "
       << thickness_at(d.fin, 1.0) * 1000 << " mm, " << std::max<std::size_t>(1, d.fin.bands.size())
-      << " band(s), E " << band_at(d.fin, 0.0).youngs_modulus_pa * 1e-9 << " -> "
-      << band_at(d.fin, 1.0).youngs_modulus_pa * 1e-9 << " GPa, " << d.fin.segments << " segments; ";
+      << " band(s), E " << band_at(d.fin, 0.0).material.youngs_modulus_pa * 1e-9 << " -> "
+      << band_at(d.fin, 1.0).material.youngs_modulus_pa * 1e-9 << " GPa, " << d.fin.segments << " segments; ";
   } else {
     const FinDef fin = is_shaped(d.fin) ? uniform_equivalent(d.fin) : d.fin;
     s << "fin " << fin.length_m * 100 << " x " << fin.height_m * 100 << " cm, " << fin.thickness_m * 1000
-      << " mm, E = " << fin.youngs_modulus_pa * 1e-9 << " GPa, " << fin.segments << " segments; ";
+      << " mm, E = " << fin.material.youngs_modulus_pa * 1e-9 << " GPa, " << fin.segments << " segments; ";
   }
   s << d.gait.frequency_hz << " Hz, +-" << d.gait.amplitude_rad * kDeg << " deg\n";
   s << "fin stiffness      " << r.fin_stiffness_n_m << " N m\n";

@@ -17,7 +17,7 @@ const char* model_name(SweepModel model) {
 
 double stiffness_at(const FinDesign& base, double modulus_pa) {
   FinDef fin = base.fin;
-  fin.youngs_modulus_pa = modulus_pa;
+  fin.material.youngs_modulus_pa = modulus_pa;
   return fin_stiffness(fin);
 }
 
@@ -47,7 +47,7 @@ ModulusSweep sweep_modulus(const FinDesign& base, const std::vector<double>& mod
                            int threads) {
   ModulusSweep sweep{base, model, std::vector<SweepPoint>(moduli.size()), 0};
   std::vector<FinDesign> designs(moduli.size(), base);
-  for (std::size_t i = 0; i < moduli.size(); ++i) designs[i].fin.youngs_modulus_pa = moduli[i];
+  for (std::size_t i = 0; i < moduli.size(); ++i) designs[i].fin.material.youngs_modulus_pa = moduli[i];
   if (model == SweepModel::kSimulation) {
     const std::vector<SimulationResult> results = simulate_all(designs, threads);
     for (std::size_t i = 0; i < moduli.size(); ++i)

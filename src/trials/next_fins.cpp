@@ -30,12 +30,12 @@ std::vector<std::string> resin_pair(const MaterialDatabase& db, const FinDesign&
     std::sort(pair.begin(), pair.end());
     return pair;
   }
-  if (d.fin.material_code.empty())
+  if (d.fin.material.code.empty())
     throw InputError("--resins: missing, and the calibrated design names no material (expected A,B)");
   std::vector<std::string> pair =
-      resins_needed({&db.at(d.fin.material_code, "fin.material"), &db.at(db.printer().default_tab_material)});
+      resins_needed({&db.at(d.fin.material.code, "fin.material"), &db.at(db.printer().default_tab_material)});
   if (pair.size() != 2)
-    throw InputError("--resins: the calibrated fin's " + d.fin.material_code + " and the tab's " +
+    throw InputError("--resins: the calibrated fin's " + d.fin.material.code + " and the tab's " +
                      db.printer().default_tab_material + " need " + std::to_string(pair.size()) +
                      " resins (expected a pair: give --resins A,B)");
   return pair;
@@ -156,7 +156,7 @@ TrialPlan write_next_fins(const NextChoice& choice, const TrialPlanDef& def, con
   for (std::size_t i = 0; i < choice.candidates.size(); ++i) {
     const NextCandidate& c = choice.candidates[i];
     nlohmann::json row{{"name", c.name},
-                       {"material", c.design.fin.material_code},
+                       {"material", c.design.fin.material.code},
                        {"thickness_mm", c.design.fin.thickness_m * 1e3},
                        {"predicted_speed_95_cm_s", speed_interval_to_json(c.interval)},
                        {"sensitivity_cm_s", c.interval.gradient_cm_s},

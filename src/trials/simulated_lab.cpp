@@ -30,10 +30,11 @@ struct Lab {
   // The true robot swimming one print of `design` (or the design as drawn).
   FinDesign print_of(const FinDesign& design, bool as_drawn = false) {
     FinDesign t = design;
-    const Material* m = db.find(design.fin.material_code);
+    const Material* m = db.find(design.fin.material.code);
     std::uniform_real_distribution<double> u(0.0, 1.0);
     if (m != nullptr && m->modulus_pa && !as_drawn)
-      t.fin.youngs_modulus_pa = m->modulus_pa->min + u(rng) * (m->modulus_pa->max - m->modulus_pa->min);
+      t.fin.material.youngs_modulus_pa =
+          m->modulus_pa->min + u(rng) * (m->modulus_pa->max - m->modulus_pa->min);
     const PrinterProfile& p = db.printer();
     if (!as_drawn)
       t.fin.thickness_m +=

@@ -125,7 +125,7 @@ TrialPlan make_trial_plan(const std::vector<std::string>& files, const TrialPlan
   for (const std::string& f : files) {
     PlannedFin fin;
     fin.design_file = f;
-    fin.design = read_design_file(f);
+    fin.design = read_design_file(f, &db);
     std::string id = std::filesystem::path(f).stem().string();
     for (int k = 2; ids.count(id) > 0; ++k)
       id = std::filesystem::path(f).stem().string() + "_" + std::to_string(k);
@@ -134,8 +134,8 @@ TrialPlan make_trial_plan(const std::vector<std::string>& files, const TrialPlan
     MatchOptions options;
     options.threads = def.threads;
     options.steady_speed = true;
-    if (!fin.design.fin.material_code.empty()) {
-      fin.material_name = db.at(fin.design.fin.material_code, f + ": fin.material").name;
+    if (!fin.design.fin.material.code.empty()) {
+      fin.material_name = db.at(fin.design.fin.material.code, f + ": fin.material").name;
       const SpeedRange r = predict_speed_range(db, fin.design, options);
       fin.predicted_cm_s = r.nominal_cm_s;
       fin.predicted_min_cm_s = r.min_cm_s;
@@ -178,7 +178,7 @@ nlohmann::json plan_to_json(const TrialPlan& p) {
   for (const auto& f : p.fins) {
     j["fins"].push_back({{"fin", f.id},
                          {"design_file", f.design_file},
-                         {"material", f.design.fin.material_code},
+                         {"material", f.design.fin.material.code},
                          {"material_name", f.material_name},
                          {"predicted_speed_cm_s", f.predicted_cm_s},
                          {"predicted_min_cm_s", f.predicted_min_cm_s},
@@ -196,7 +196,8 @@ nlohmann::json plan_to_json(const TrialPlan& p) {
   return j;
 }
 
-TrialPlan plan_from_json(const nlohmann::json& doc, const std::string& source) {
+TrialPlan plan_from_json(const nlohmann::json& doc, const std::string& source,
+                         const MaterialCatalogue* catalogue) {
   TrialPlan p;
   JsonObjectReader r(doc, source);
   std::string text;
@@ -245,7 +246,7 @@ TrialPlan plan_from_json(const nlohmann::json& doc, const std::string& source) {
     }
     const nlohmann::json* design = f.child("design");
     if (design == nullptr) throw InputError(f.field("design") + ": missing");
-    fin.design = design_from_json(*design, f.field("design"));
+    fin.design = design_from_json(*design, f.field("design"), catalogue);
     f.reject_unknown_keys();
     p.fins.push_back(std::move(fin));
   }
@@ -308,7 +309,7 @@ std::string plan_to_csv(const TrialPlan& p) {
       continue;
     }
     const FinDesign& d = f.design;
-    o << t.trial << ',' << t.block << ',' << csv_field(f.id) << ',' << csv_field(d.fin.material_code) << ','
+    o << t.trial << ',' << t.block << ',' << csv_field(f.id) << ',' << csv_field(d.fin.material.code) << ','
       << num(d.fin.length_m * 100) << ',' << num(d.fin.height_m * 100) << ',' << num(d.fin.thickness_m * 1e3)
       << ',' << num(d.gait.frequency_hz) << ',' << num(d.gait.amplitude_rad * kDeg) << ','
       << num(d.gait.bias_rad * kDeg) << ',' << num(p.def.settle_s) << ',' << num(p.def.distance_m) << ','
@@ -364,7 +365,7 @@ std::string plan_to_html(const TrialPlan& p) {
     const PlannedFin& f = *std::find_if(p.fins.begin(), p.fins.end(), [&](auto& x) { return x.id == t.fin; });
     const FinDesign& d = f.design;
     o << "<tr><td>" << t.trial << "</td><td>" << t.block << "</td><td>" << xml_escape(f.id) << "</td><td>"
-      << xml_escape(d.fin.material_code) << "</td><td>" << num(d.fin.length_m * 100, 3) << " x "
+      << xml_escape(d.fin.material.code) << "</td><td>" << num(d.fin.length_m * 100, 3) << " x "
       << num(d.fin.height_m * 100, 3) << " cm x " << num(d.fin.thickness_m * 1e3, 3) << " mm</td><td>"
       << num(d.gait.frequency_hz, 3) << " Hz &plusmn;" << num(d.gait.amplitude_rad * kDeg, 3)
       << "&deg;</td><td>" << num(f.predicted_cm_s, 3) << " (" << num(f.predicted_min_cm_s, 3) << "&ndash;"

@@ -65,7 +65,9 @@ TrialPlan make_trial_plan(const std::vector<std::string>& design_files, const Tr
                           const MaterialDatabase& db);
 
 nlohmann::json plan_to_json(const TrialPlan& plan);
-TrialPlan plan_from_json(const nlohmann::json& document, const std::string& source);
+// The fins' designs are read with `catalogue`'s materials (the database the plan was made with).
+TrialPlan plan_from_json(const nlohmann::json& document, const std::string& source,
+                         const MaterialCatalogue* catalogue);
 
 // The CSV columns, in order; the last three are for the operator to fill in. Blind: no material,
 // geometry or prediction.

@@ -65,7 +65,7 @@ std::string key_sheet_html(const TrialPlan& p) {
   for (const auto& f : p.fins) {
     const FinDesign& d = f.design;
     o << "<tr><td><b>" << xml_escape(f.code) << "</b></td><td>" << xml_escape(f.id) << "</td><td>"
-      << xml_escape(d.fin.material_code) << "</td><td>" << num(d.fin.length_m * 100) << " x "
+      << xml_escape(d.fin.material.code) << "</td><td>" << num(d.fin.length_m * 100) << " x "
       << num(d.fin.height_m * 100) << " cm x " << num(d.fin.thickness_m * 1e3) << " mm</td><td>"
       << num(d.gait.frequency_hz) << " Hz &plusmn;" << num(d.gait.amplitude_rad * kDeg) << "&deg;</td><td>"
       << num(f.predicted_cm_s) << " (" << num(f.predicted_min_cm_s) << "&ndash;" << num(f.predicted_max_cm_s)

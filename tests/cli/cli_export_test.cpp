@@ -17,6 +17,7 @@ std::string bound_design(const std::filesystem::path& dir, const std::string& na
                          const nlohmann::json& edit) {
   auto d = nlohmann::json::parse(read_text(FINFORGE_SOURCE_DIR "/examples/printed_fin.json"));
   d["fin"]["material"] = "FLX9885-DM";
+  d["fin"].erase("youngs_modulus_gpa");  // bound: the database's values
   for (const auto& [k, v] : edit.items()) d["fin"][k] = v;
   const auto path = (dir / name).string();
   std::ofstream(path) << d.dump(2);

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -17,16 +18,46 @@ namespace {
 using testing_support::read_text;
 using testing_support::scratch_dir;
 
-std::vector<std::string> readme_commands(const std::string& prefix) {
-  std::istringstream in(read_text(FINFORGE_SOURCE_DIR "/README.md"));
+// The documents whose indented commands are run, in this order (the README first, then the manual):
+// scripts/output_digest.sh reads the same list.
+const std::vector<std::string> kDocs = {"README.md", "docs/commands.md", "docs/cluster.md",
+                                        "docs/results.md"};
+
+std::vector<std::string> commands_in(const std::string& doc, const std::string& prefix) {
+  std::istringstream in(read_text(std::filesystem::path(FINFORGE_SOURCE_DIR) / doc));
   std::vector<std::string> out;
   for (std::string line; std::getline(in, line);)
     if (line.rfind("    " + prefix, 0) == 0) out.push_back(line.substr(4));
   return out;
 }
 
+std::vector<std::string> readme_commands(const std::string& prefix) {
+  std::vector<std::string> out;
+  for (const auto& doc : kDocs)
+    for (auto& c : commands_in(doc, prefix)) out.push_back(std::move(c));
+  return out;
+}
+
+// A doc outside the list may not show a command: it would go untested.
+TEST(Readme, NoDocShowsACommandThatIsNotRun) {
+  for (const auto& entry : std::filesystem::directory_iterator(FINFORGE_SOURCE_DIR "/docs")) {
+    const std::string doc = "docs/" + entry.path().filename().string();
+    if (entry.path().extension() != ".md" || std::find(kDocs.begin(), kDocs.end(), doc) != kDocs.end())
+      continue;
+    EXPECT_TRUE(commands_in(doc, "./build/finforge ").empty()) << doc;
+  }
+}
+
+// The README is a front door, not the manual.
+TEST(Readme, StaysAFrontDoor) {
+  const std::string text = read_text(FINFORGE_SOURCE_DIR "/README.md");
+  EXPECT_LE(std::count(text.begin(), text.end(), '\n'), 200);
+  for (const auto& doc : kDocs)
+    EXPECT_TRUE(std::filesystem::exists(std::filesystem::path(FINFORGE_SOURCE_DIR) / doc));
+}
+
 TEST(Readme, SetUpCommandsAreTheMainJobAndWhatCiRuns) {
-  const auto setup = readme_commands("bash scripts/setup.sh");
+  const auto setup = commands_in("README.md", "bash scripts/setup.sh");
   ASSERT_EQ(setup.size(), 2u);
   EXPECT_NE(setup[0].find("./build/finforge run"), std::string::npos);
   EXPECT_NE(read_text(FINFORGE_SOURCE_DIR "/.ci/run").find(setup[1]), std::string::npos);

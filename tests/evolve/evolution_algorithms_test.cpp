@@ -145,7 +145,8 @@ TEST(Nsga2Evolution, WritesFrontsAndAnArchiveHypervolumeThatNeverFalls) {
 }
 
 ExperimentDef parse(const std::string& text) {
-  return experiment_from_json(nlohmann::json::parse(text), "exp.json", FINFORGE_SOURCE_DIR "/examples");
+  return experiment_from_json(nlohmann::json::parse(text), "exp.json", shared_default_material_database(),
+                              FINFORGE_SOURCE_DIR "/examples");
 }
 
 std::string error_of(const std::string& text) {
@@ -168,7 +169,9 @@ TEST(Experiment, ResolvesTheDefaultsOfCmaesAndNsga2) {
   EXPECT_EQ(n.population, 40);
   EXPECT_DOUBLE_EQ(n.crossover_rate, 0.9);
   EXPECT_DOUBLE_EQ(n.mutation_rate, 1.0);
-  EXPECT_EQ(experiment_from_json(experiment_to_json(n), "again").objectives, n.objectives);
+  EXPECT_EQ(
+      experiment_from_json(experiment_to_json(n), "again", shared_default_material_database()).objectives,
+      n.objectives);
 }
 
 TEST(Experiment, RejectsBadCmaesAndNsga2KeysNamingTheField) {
@@ -202,12 +205,14 @@ namespace {
 
 TEST(Experiment, CmaesAndNsga2ExamplesParse) {
   for (const char* name : {"cmaes_paper", "cmaes_morphology", "cmaes_printable"})
-    EXPECT_EQ(read_experiment_file(FINFORGE_SOURCE_DIR "/examples/" + std::string(name) + ".json").algorithm,
+    EXPECT_EQ(read_experiment_file(FINFORGE_SOURCE_DIR "/examples/" + std::string(name) + ".json",
+                                   shared_default_material_database())
+                  .algorithm,
               AlgorithmKind::kCmaes)
         << name;
   for (const char* name : {"nsga2_paper", "nsga2_morphology", "nsga2_printable"}) {
-    const ExperimentDef e =
-        read_experiment_file(FINFORGE_SOURCE_DIR "/examples/" + std::string(name) + ".json");
+    const ExperimentDef e = read_experiment_file(
+        FINFORGE_SOURCE_DIR "/examples/" + std::string(name) + ".json", shared_default_material_database());
     EXPECT_EQ(e.algorithm, AlgorithmKind::kNsga2) << name;
     EXPECT_GE(e.objectives.size(), 2u) << name;
   }
@@ -248,18 +253,19 @@ TEST(JobArray, TasksMergedWriteTheBytesOfOneWholeRun) {
   }
   const nlohmann::json partial = read_json_file((dir / "task1" / "results.json").string());
   EXPECT_EQ(partial.at("array_task").at("runs"), (std::vector<int>{1, 4}));
-  merge_array_runs(tasks, (dir / "merged").string());
+  merge_array_runs(tasks, (dir / "merged").string(), shared_default_material_database());
   for (const char* file : {"results.json", "history.csv", "best_design.json", "convergence.svg"})
     EXPECT_EQ(read_text(dir / "merged" / file), read_text(dir / "whole" / file)) << file;
   // A missing task and a repeated one are refused, naming the run.
   try {
-    merge_array_runs({tasks[0], tasks[1]}, (dir / "short").string());
+    merge_array_runs({tasks[0], tasks[1]}, (dir / "short").string(), shared_default_material_database());
     FAIL() << "expected an InputError";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("run 1 of 5 is in none of the folders"), std::string::npos)
         << e.what();
   }
-  EXPECT_THROW(merge_array_runs({tasks[0], tasks[0], tasks[1], tasks[2]}, (dir / "twice").string()),
+  EXPECT_THROW(merge_array_runs({tasks[0], tasks[0], tasks[1], tasks[2]}, (dir / "twice").string(),
+                                shared_default_material_database()),
                InputError);
   EvolutionOptions bad;
   bad.out_dir = (dir / "bad").string();

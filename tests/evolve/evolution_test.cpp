@@ -94,12 +94,12 @@ TEST(Evolution, WritesEveryOutputConsistently) {
   const double best = results["best"]["fitness_cm_s"].get<double>();
   for (const auto& run : results["runs"]) EXPECT_LE(run["best_fitness_cm_s"].get<double>(), best);
   // best_design.json is the best genome applied, with height from the fixed area.
-  const FinDesign d = read_design_file((dir / "best_design.json").string());
+  const FinDesign d = read_design_file((dir / "best_design.json").string(), &default_material_database());
   const double length_cm = results["best"]["genes"]["length_cm"].get<double>();
   EXPECT_NEAR(d.fin.length_m * 100, length_cm, 1e-9);
   EXPECT_NEAR(d.fin.height_m * d.fin.length_m, 20e-4, 1e-12);
-  EXPECT_NEAR(d.fin.youngs_modulus_pa * 1e-9, results["best"]["genes"]["youngs_modulus_gpa"].get<double>(),
-              1e-9);
+  EXPECT_NEAR(d.fin.material.youngs_modulus_pa * 1e-9,
+              results["best"]["genes"]["youngs_modulus_gpa"].get<double>(), 1e-9);
   // history: header + one row per evaluation; the best fitness appears in it.
   const std::string history = read_text(dir / "history.csv");
   EXPECT_EQ(history.rfind("run,generation,individual,youngs_modulus_gpa,length_cm,fitness_cm_s,valid\n", 0),
@@ -114,7 +114,7 @@ TEST(Evolution, WritesEveryOutputConsistently) {
 
 TEST(Experiment, RejectsBadFilesNamingTheField) {
   const auto bad = [](const char* text) {
-    return experiment_from_json(nlohmann::json::parse(text), "x.json");
+    return experiment_from_json(nlohmann::json::parse(text), "x.json", shared_default_material_database());
   };
   EXPECT_THROW(bad(R"({"genes": []})"), InputError);
   EXPECT_THROW(bad(R"({"genes": [{"name": "colour", "min": 0, "max": 1}]})"), InputError);
@@ -137,27 +137,31 @@ TEST(Experiment, RejectsBadFilesNamingTheField) {
 }
 
 TEST(Experiment, PaperExamplesEncodeThePapersProtocols) {
-  const ExperimentDef hc = read_experiment_file(FINFORGE_SOURCE_DIR "/examples/paper_hillclimb.json");
+  const ExperimentDef hc = read_experiment_file(FINFORGE_SOURCE_DIR "/examples/paper_hillclimb.json",
+                                                shared_default_material_database());
   EXPECT_EQ(hc.algorithm, AlgorithmKind::kHillClimber);
   EXPECT_EQ(hc.runs, 100);
   EXPECT_EQ(hc.evaluations, 100);
   EXPECT_EQ(hc.genes[0].mutation_variance, 0.1);
   EXPECT_EQ(hc.genes[0].max, 5.0);
-  EXPECT_DOUBLE_EQ(hc.design.fin.youngs_modulus_pa, 1.9e9);
-  const ExperimentDef ga = read_experiment_file(FINFORGE_SOURCE_DIR "/examples/paper_ga.json");
+  EXPECT_DOUBLE_EQ(hc.design.fin.material.youngs_modulus_pa, 1.9e9);
+  const ExperimentDef ga =
+      read_experiment_file(FINFORGE_SOURCE_DIR "/examples/paper_ga.json", shared_default_material_database());
   EXPECT_EQ(ga.runs, 30);
   EXPECT_EQ(ga.population, 125);
   EXPECT_EQ(ga.generations, 100);
   EXPECT_EQ(ga.tournament_size, 3);
   EXPECT_DOUBLE_EQ(ga.elite_fraction, 0.1);
   EXPECT_DOUBLE_EQ(ga.crossover_rate, 0.0);
-  const ExperimentDef mo = read_experiment_file(FINFORGE_SOURCE_DIR "/examples/paper_morphology.json");
+  const ExperimentDef mo = read_experiment_file(FINFORGE_SOURCE_DIR "/examples/paper_morphology.json",
+                                                shared_default_material_database());
   EXPECT_DOUBLE_EQ(mo.fixed_area_m2, 20e-4);
   EXPECT_EQ(mo.genes[1].name, "length_cm");
   EXPECT_EQ(mo.genes[1].min, 4.0);
   EXPECT_EQ(mo.genes[1].max, 14.0);
   EXPECT_GT(mo.crossover_rate, 0.0);
-  EXPECT_NO_THROW(read_experiment_file(FINFORGE_SOURCE_DIR "/examples/quick.json"));
+  EXPECT_NO_THROW(
+      read_experiment_file(FINFORGE_SOURCE_DIR "/examples/quick.json", shared_default_material_database()));
 }
 
 }  // namespace

@@ -14,7 +14,8 @@ namespace finforge {
 namespace {
 
 ExperimentDef graded_example() {
-  return read_experiment_file(FINFORGE_SOURCE_DIR "/examples/shaped_graded_ga.json");
+  return read_experiment_file(FINFORGE_SOURCE_DIR "/examples/shaped_graded_ga.json",
+                              shared_default_material_database());
 }
 
 std::size_t gene(const ExperimentDef& e, const std::string& name) {
@@ -24,8 +25,8 @@ std::size_t gene(const ExperimentDef& e, const std::string& name) {
 }
 
 TEST(GradedGenome, ThePaperScaleExampleIsTheSameGenomeAtThePapersProtocol) {
-  const ExperimentDef paper =
-      read_experiment_file(FINFORGE_SOURCE_DIR "/examples/shaped_graded_ga_paper.json");
+  const ExperimentDef paper = read_experiment_file(
+      FINFORGE_SOURCE_DIR "/examples/shaped_graded_ga_paper.json", shared_default_material_database());
   EXPECT_EQ(paper.runs, 30);
   EXPECT_EQ(paper.population, 125);
   EXPECT_EQ(paper.generations, 100);
@@ -37,7 +38,8 @@ TEST(GradedGenome, EveryBandMaterialPrintsWithTheResinPair) {
   ASSERT_GT(e.band_materials.size(), 5u);
   const MaterialDatabase& db = default_material_database();
   for (std::size_t i = 1; i < e.band_materials.size(); ++i)
-    EXPECT_LE(e.band_materials[i - 1].modulus_pa, e.band_materials[i].modulus_pa);  // softest first
+    EXPECT_LE(e.band_materials[i - 1].youngs_modulus_pa,
+              e.band_materials[i].youngs_modulus_pa);  // softest first
   for (const auto& m : e.band_materials) {
     const std::vector<std::string> resins = resins_needed({&db.at(m.code)});
     for (const auto& r : resins)
@@ -64,8 +66,8 @@ TEST(GradedGenome, GenesMakeSortedBandsAndAProfileAtTheFixedArea) {
   EXPECT_DOUBLE_EQ(d.fin.bands[0].end_fraction, 0.3);
   EXPECT_DOUBLE_EQ(d.fin.bands[1].end_fraction, 0.8);
   EXPECT_DOUBLE_EQ(d.fin.bands[2].end_fraction, 1.0);
-  EXPECT_EQ(d.fin.bands[0].material_code, e.band_materials.back().code);
-  EXPECT_EQ(d.fin.bands[2].material_code, e.band_materials.front().code);
+  EXPECT_EQ(d.fin.bands[0].material.code, e.band_materials.back().code);
+  EXPECT_EQ(d.fin.bands[2].material.code, e.band_materials.front().code);
   ASSERT_EQ(d.fin.span_profile.size(), 3u);
   EXPECT_NEAR(planform_area_m2(d.fin), 20e-4, 1e-12);
   EXPECT_NEAR(d.fin.span_profile[2].span_m / d.fin.span_profile[0].span_m, 2.0, 1e-12);  // shape kept
@@ -78,7 +80,7 @@ ExperimentDef parse(const std::string& extra) {
   return experiment_from_json(
       nlohmann::json::parse(R"({"resins": ["FLX930", "RGD835"], "design_file": "paper_fin.json", )" + extra +
                             "}"),
-      "exp.json", FINFORGE_SOURCE_DIR "/examples");
+      "exp.json", shared_default_material_database(), FINFORGE_SOURCE_DIR "/examples");
 }
 
 std::string error_of(const std::string& extra) {
@@ -109,7 +111,7 @@ TEST(GradedGenome, RefusesBadGradedExperimentsNamingTheField) {
     try {
       experiment_from_json(
           nlohmann::json::parse(R"({"resins": )" + resins + R"(, "genes": [{"name": "band_0_material"}]})"),
-          "exp.json");
+          "exp.json", shared_default_material_database());
     } catch (const InputError& e) {
       return std::string(e.what());
     }

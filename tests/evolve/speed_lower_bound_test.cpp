@@ -25,7 +25,7 @@ ExperimentDef lcb_experiment(double log_sd, double gap, const std::string& fitne
                     {{{"name", "material"}, {"mutation_variance", 1.0}},
                      {{"name", "thickness_mm"}, {"min", 0.6}, {"max", 2.5}, {"mutation_variance", 0.04}}}},
                    {"design", design_to_json(base)}};
-  return experiment_from_json(j, "test");
+  return experiment_from_json(j, "test", shared_default_material_database());
 }
 
 TEST(SpeedLowerBound, IsTheLowEndOfTheCalibratedIntervalOfTheDesign) {
@@ -84,7 +84,7 @@ TEST(SpeedLowerBound, IsAnObjectiveNsgaIiCanTake) {
                    {"genes", j["genes"]},
                    {"design", j["design"]}};
   for (auto& g : n["genes"]) g.erase("mutation_variance");
-  const ExperimentDef e = experiment_from_json(n, "test");
+  const ExperimentDef e = experiment_from_json(n, "test", shared_default_material_database());
   const Evaluation v = FinProblem(e).evaluate({2.0, 1.0});
   ASSERT_TRUE(v.valid);
   ASSERT_EQ(v.objectives.size(), 2u);

@@ -56,8 +56,8 @@ TEST(GradedSolids, BandVolumesAreAnalyticSumToTheBladeAndNeighboursShareTheirFac
 
 TEST(GradedSolids, ConsecutiveBandsOfOneMaterialAreOneBody) {
   FinDef fin = graded_fin().fin;
-  fin.bands[1].material_code = fin.bands[0].material_code;
-  fin.bands[1].youngs_modulus_pa = fin.bands[0].youngs_modulus_pa;
+  fin.bands[1].material.code = fin.bands[0].material.code;
+  fin.bands[1].material.youngs_modulus_pa = fin.bands[0].material.youngs_modulus_pa;
   const GradedSolids g = build_graded_solids(fin, TabDef{});
   ASSERT_EQ(g.bands.size(), 2u);
   EXPECT_DOUBLE_EQ(g.bands[0].end_fraction, 0.7);
@@ -100,7 +100,7 @@ TEST(GradedExport, TheStlIsTheWholeFinAndOneFilePerMaterial) {
 
 TEST(GradedExport, BandsOfTwoResinPairsAreRefusedNamingTheResins) {
   FinDesign mixed = graded_fin();
-  mixed.fin.bands[2].material_code = "FLX9595-DM";  // Tango + RGD525: a third resin
+  mixed.fin.bands[2].material.code = "FLX9595-DM";  // Tango + RGD525: a third resin
   const auto dir = scratch_dir("graded_resins");
   try {
     export_3mf({mixed}, ExportOptions{}, default_material_database(), (dir / "fin.3mf").string());
@@ -110,7 +110,7 @@ TEST(GradedExport, BandsOfTwoResinPairsAreRefusedNamingTheResins) {
   }
   EXPECT_TRUE(std::filesystem::is_empty(dir));
   FinDesign unknown = graded_fin();
-  unknown.fin.bands[1].material_code = "NOPE";
+  unknown.fin.bands[1].material.code = "NOPE";
   try {
     export_3mf({unknown}, ExportOptions{}, default_material_database(), (dir / "fin.3mf").string());
     FAIL() << "expected an InputError";
@@ -121,8 +121,8 @@ TEST(GradedExport, BandsOfTwoResinPairsAreRefusedNamingTheResins) {
 
 TEST(GradedExport, APlateOfGradedFinsFromTwoResinPairsSplitsIntoJobs) {
   FinDesign other = graded_fin();
-  for (auto& b : other.fin.bands) b.material_code = "FLX9585-DM";  // Tango + RGD525
-  other.fin.bands[0].material_code = "FLX9595-DM";
+  for (auto& b : other.fin.bands) b.material.code = "FLX9585-DM";  // Tango + RGD525
+  other.fin.bands[0].material.code = "FLX9595-DM";
   const auto jobs =
       split_into_jobs({graded_fin(), other, graded_fin()}, ExportOptions{}, default_material_database());
   EXPECT_EQ(jobs, (std::vector<std::vector<std::size_t>>{{0, 2}, {1}}));

@@ -45,7 +45,7 @@ void expect_sliceable(const std::filesystem::path& file) {
 
 FinDesign printed_fin() {
   FinDesign d;
-  d.fin.material_code = "FLX9885-DM";
+  d.fin.material.code = "FLX9885-DM";
   return d;
 }
 

@@ -164,19 +164,20 @@ struct Readers {
 
   void run(const std::string& reader, const std::string& text) {
     if (reader == "design") {
-      FinDesign d = design_from_json(parse_json_text(text, "design"), "design");
+      FinDesign d = design_from_json(parse_json_text(text, "design"), "design", &default_material_database());
       validate(d);
       d.simulation.duration_s = std::min(d.simulation.duration_s, 0.2);  // ODE sees the fuzzed values
       simulate(make_model(d));
     } else if (reader == "experiment") {
       experiment_from_json(parse_json_text(text, "experiment"), "experiment",
-                           (corpus / ".." / "design").string());
+                           shared_default_material_database(), (corpus / ".." / "design").string());
     } else if (reader == "pipeline") {
-      pipeline_from_json(parse_json_text(text, "pipeline"), "pipeline", corpus.string());
+      pipeline_from_json(parse_json_text(text, "pipeline"), "pipeline", shared_default_material_database(),
+                         corpus.string());
     } else if (reader == "checkpoint") {
       validate_checkpoint(parse_json_text(text, "checkpoint"), *experiment, "checkpoint");
     } else if (reader == "plan") {
-      plan_from_json(parse_json_text(text, "plan"), "plan");
+      plan_from_json(parse_json_text(text, "plan"), "plan", &default_material_database());
     } else if (reader == "trial_csv") {
       read_filled_sheet(text, "sheet", *plan);
     } else if (reader == "database") {
@@ -209,9 +210,11 @@ int main(int argc, char** argv) {
   }
   Readers readers(corpus_dir);
   if (reader == "trial_csv")
-    readers.plan = plan_from_json(parse_json_text(read_all(corpus_dir / ".." / "plan.json"), "plan"), "plan");
+    readers.plan = plan_from_json(parse_json_text(read_all(corpus_dir / ".." / "plan.json"), "plan"), "plan",
+                                  &default_material_database());
   if (reader == "checkpoint")
-    readers.experiment = read_experiment_file((corpus_dir / ".." / "checkpoint_experiment.json").string());
+    readers.experiment = read_experiment_file((corpus_dir / ".." / "checkpoint_experiment.json").string(),
+                                              shared_default_material_database());
   const std::string crash_file = "fuzz-crash-" + reader + ".txt";
   g_crash_fd = ::open(crash_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   for (int sig : {SIGSEGV, SIGABRT, SIGFPE, SIGBUS, SIGILL, SIGALRM}) ::signal(sig, on_fatal);

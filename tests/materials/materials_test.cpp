@@ -215,9 +215,9 @@ TEST(MaterialMatch, StiffnessFirstFindsAPrintableThicknessForTheSoftPaperOptimum
   const MaterialDatabase& db = default_material_database();
   FinDesign paper;
   paper.fin.thickness_m = 0.3e-3;
-  paper.fin.youngs_modulus_pa = 0.42e9;
+  paper.fin.material.youngs_modulus_pa = 0.42e9;
   paper.simulation.duration_s = 2.0;
-  MatchReport r = rank_materials(db, paper.fin.youngs_modulus_pa);
+  MatchReport r = rank_materials(db, paper.fin.material.youngs_modulus_pa);
   EXPECT_FALSE(r.warning.empty());
   predict_matches(db, paper, MatchOptions{}, r);
   EXPECT_TRUE(r.warning.empty()) << r.warning;
@@ -237,9 +237,9 @@ TEST(MaterialMatch, PlateModulusUsesEachMaterialsPoissonRatio) {
   FinDesign d;
   const Material& tango = default_material_database().at("FLX930");
   const FinDesign bound = with_material(d, tango);
-  EXPECT_DOUBLE_EQ(bound.fin.poisson_ratio, 0.49);
+  EXPECT_DOUBLE_EQ(bound.fin.material.poisson_ratio, 0.49);
   FinDef plain = bound.fin;
-  plain.poisson_ratio = 0.0;
+  plain.material.poisson_ratio = 0.0;
   EXPECT_NEAR(fin_stiffness(bound.fin) / fin_stiffness(plain), 1.0 / (1.0 - 0.49 * 0.49), 1e-12);
   // The loss factor sets the joints' damping at the beat frequency: tau = eta / (2 pi f).
   EXPECT_NEAR(retardation_time_s(bound), 0.45 / (2 * std::numbers::pi * 0.9), 1e-12);
@@ -260,7 +260,7 @@ TEST(MaterialMatch, PapersEvolvedModulusLandsOnTheStiffestMaterialAtAThickerStif
   const Material& first = *r.matches.front().material;
   for (const Material* m : db.printable()) EXPECT_LE(m->modulus_pa->max, first.modulus_pa->max);
   FinDesign design;  // the paper's evolved fin, printed 1 mm thick
-  design.fin.youngs_modulus_pa = 7.55e9;
+  design.fin.material.youngs_modulus_pa = 7.55e9;
   design.fin.length_m = 0.14;
   design.fin.height_m = 20e-4 / 0.14;
   design.simulation.duration_s = 2.0;
@@ -281,10 +281,10 @@ TEST(MaterialMatch, PapersEvolvedModulusLandsOnTheStiffestMaterialAtAThickerStif
 TEST(MaterialMatch, RobustRankingIsWorstCaseOrderedAndStableForASeedAndAnyThreadCount) {
   const MaterialDatabase& db = default_material_database();
   FinDesign design;
-  design.fin.youngs_modulus_pa = 13e6;  // near the printed 1 mm fin's optimum
+  design.fin.material.youngs_modulus_pa = 13e6;  // near the printed 1 mm fin's optimum
   design.simulation.duration_s = 3.0;
   auto robust = [&](int threads, std::uint64_t seed) {
-    MatchReport r = rank_materials(db, design.fin.youngs_modulus_pa);
+    MatchReport r = rank_materials(db, design.fin.material.youngs_modulus_pa);
     r.matches.resize(6);
     MatchOptions o;
     o.robust = true;
@@ -306,11 +306,11 @@ TEST(MaterialMatch, RobustRankingIsWorstCaseOrderedAndStableForASeedAndAnyThread
 TEST(MaterialMatch, BindingKeepsStiffnessOrRefusesAnUnprintableThickness) {
   const MaterialDatabase& db = default_material_database();
   FinDesign design;
-  design.fin.youngs_modulus_pa = 8e6;
+  design.fin.material.youngs_modulus_pa = 8e6;
   const FinDesign bound = bind_material(db, design, db.at("FLX9885-DM"), true);
-  EXPECT_EQ(bound.fin.material_code, "FLX9885-DM");
+  EXPECT_EQ(bound.fin.material.code, "FLX9885-DM");
   EXPECT_NEAR(fin_stiffness(bound.fin) / fin_stiffness(design.fin), 1.0, 1e-9);
-  EXPECT_NEAR(bound.fin.youngs_modulus_pa, db.at("FLX9885-DM").nominal_modulus_pa(), 1.0);
+  EXPECT_NEAR(bound.fin.material.youngs_modulus_pa, db.at("FLX9885-DM").nominal_modulus_pa(), 1.0);
   // Vero at the same K would be 0.14 mm thick, below the 0.6 mm minimum feature.
   EXPECT_THROW(bind_material(db, design, db.at("RGD835"), true), InputError);
   EXPECT_NO_THROW(bind_material(db, design, db.at("RGD835"), false));
@@ -326,7 +326,7 @@ TEST(PrintableEvolution, EveryDesignItProducesIsMadeOfADatabaseMaterial) {
                      {{{"name", "material"}, {"mutation_variance", 4.0}},
                       {{"name", "thickness_mm"}, {"min", 0.6}, {"max", 2.5}, {"mutation_variance", 0.1}}}},
                     {"design", {{"simulation", {{"duration_s", 2.0}}}}}};
-  const ExperimentDef e = experiment_from_json(doc, "printable");
+  const ExperimentDef e = experiment_from_json(doc, "printable", shared_default_material_database());
   const MaterialDatabase& db = default_material_database();
   ASSERT_EQ(e.materials.size(), db.printable().size());
   EXPECT_EQ(e.genes[0].max, static_cast<double>(e.materials.size()));
@@ -345,8 +345,8 @@ TEST(PrintableEvolution, EveryDesignItProducesIsMadeOfADatabaseMaterial) {
     std::vector<double> v;
     while (std::getline(cells, cell, ',')) v.push_back(std::stod(cell));
     const FinDesign d = apply_genes(e, {v[3], v[4]});
-    const Material& m = db.at(d.fin.material_code);
-    EXPECT_DOUBLE_EQ(d.fin.youngs_modulus_pa, m.nominal_modulus_pa());
+    const Material& m = db.at(d.fin.material.code);
+    EXPECT_DOUBLE_EQ(d.fin.material.youngs_modulus_pa, m.nominal_modulus_pa());
     EXPECT_GE(d.fin.thickness_m, db.printer().min_feature_m - 1e-12);
     ++rows;
   }
@@ -359,19 +359,19 @@ TEST(PrintableEvolution, EveryDesignItProducesIsMadeOfADatabaseMaterial) {
 TEST(PrintableEvolution, RejectsAFreeModulusOrAnUnprintableThickness) {
   json doc = {{"printable", true},
               {"genes", {{{"name", "material"}}, {{"name", "youngs_modulus_gpa"}, {"min", 0}, {"max", 5}}}}};
-  EXPECT_THROW(experiment_from_json(doc, "x"), InputError);
+  EXPECT_THROW(experiment_from_json(doc, "x", shared_default_material_database()), InputError);
   doc["genes"] = {{{"name", "material"}}, {{"name", "thickness_mm"}, {"min", 0.2}, {"max", 2}}};
   try {
-    experiment_from_json(doc, "x");
+    experiment_from_json(doc, "x", shared_default_material_database());
     ADD_FAILURE();
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("genes[1].min: 0.2"), std::string::npos) << e.what();
   }
   doc["genes"] = {{{"name", "material"}}};
   doc["materials"] = {"NOPE"};
-  EXPECT_THROW(experiment_from_json(doc, "x"), InputError);
+  EXPECT_THROW(experiment_from_json(doc, "x", shared_default_material_database()), InputError);
   const json free = {{"genes", {{{"name", "material"}}}}};
-  EXPECT_THROW(experiment_from_json(free, "x"), InputError);
+  EXPECT_THROW(experiment_from_json(free, "x", shared_default_material_database()), InputError);
 }
 
 }  // namespace

@@ -28,7 +28,9 @@ TEST(PipelineGraded, EndsWithAMultiMaterialPartPerMaterialStlsATrialPlanAndARepo
   const auto dir = scratch_dir("pipeline_graded");
   PipelineOptions o;
   o.out_dir = dir.string();
-  run_pipeline(pipeline_from_json(pipeline, "pipeline.json", FINFORGE_SOURCE_DIR "/examples"), o);
+  run_pipeline(pipeline_from_json(pipeline, "pipeline.json", shared_default_material_database(),
+                                  FINFORGE_SOURCE_DIR "/examples"),
+               o);
 
   const nlohmann::json matches = read_json_file((dir / "match" / "matches.json").string());
   EXPECT_TRUE(matches.at("graded").get<bool>());

@@ -27,21 +27,27 @@ TEST(PipelineResume, AfterAFailedExportSkipsDoneStagesAndMatchesAnUninterruptedR
   const auto dir = scratch_dir("pipeline_resume");
   PipelineOptions straight;
   straight.out_dir = (dir / "straight").string();
-  run_pipeline(pipeline_from_json(quick_pipeline(3), "pipeline.json"), straight);
+  run_pipeline(pipeline_from_json(quick_pipeline(3), "pipeline.json", shared_default_material_database()),
+               straight);
 
   // Bad settings of a later stage are refused before the evolution.
-  EXPECT_THROW(pipeline_from_json(quick_pipeline(250), "pipeline.json"), InputError);
+  EXPECT_THROW(pipeline_from_json(quick_pipeline(250), "pipeline.json", shared_default_material_database()),
+               InputError);
   // A fault in the middle: the export folder's name is taken by a file.
   PipelineOptions cut;
   cut.out_dir = (dir / "cut").string();
   std::filesystem::create_directories(dir / "cut");
   std::ofstream(dir / "cut" / "export") << "in the way";
-  EXPECT_THROW(run_pipeline(pipeline_from_json(quick_pipeline(3), "pipeline.json"), cut), std::runtime_error);
+  EXPECT_THROW(
+      run_pipeline(pipeline_from_json(quick_pipeline(3), "pipeline.json", shared_default_material_database()),
+                   cut),
+      std::runtime_error);
   EXPECT_TRUE(std::filesystem::exists(dir / "cut" / "match" / "printable_design.json"));
   EXPECT_FALSE(std::filesystem::exists(dir / "cut" / "export"));  // the failed stage left nothing behind
 
   cut.resume = true;
-  const PipelineResult resumed = run_pipeline(pipeline_from_json(quick_pipeline(3), "pipeline.json"), cut);
+  const PipelineResult resumed = run_pipeline(
+      pipeline_from_json(quick_pipeline(3), "pipeline.json", shared_default_material_database()), cut);
   EXPECT_EQ(resumed.stages_skipped, (std::vector<std::string>{"evolve", "match"}));
   EXPECT_EQ(resumed.stages_run, (std::vector<std::string>{"export", "trials", "report"}));
   for (const char* file : {"evolve/results.json", "evolve/history.csv", "match/matches.json",
@@ -55,7 +61,8 @@ TEST(PipelineResume, AfterAFailedExportSkipsDoneStagesAndMatchesAnUninterruptedR
   cut.on_progress = [&](const std::string& line) { lines.push_back(line); };
   nlohmann::json changed = quick_pipeline(3);
   changed["trials"]["replicates"] = 3;
-  const PipelineResult rerun = run_pipeline(pipeline_from_json(changed, "pipeline.json"), cut);
+  const PipelineResult rerun =
+      run_pipeline(pipeline_from_json(changed, "pipeline.json", shared_default_material_database()), cut);
   EXPECT_EQ(rerun.stages_run, (std::vector<std::string>{"trials", "report"}));
   EXPECT_EQ(lines.front(), "the pipeline changed since the last run: re-running from stage trials");
   EXPECT_NE(read_text(dir / "cut" / "trials" / "plan.csv"),
@@ -68,7 +75,8 @@ TEST(PipelineLock, ASecondWriterOfTheSameFolderIsRefused) {
   PipelineOptions o;
   o.out_dir = (dir / "out").string();
   try {
-    run_pipeline(pipeline_from_json(quick_pipeline(3), "pipeline.json"), o);
+    run_pipeline(pipeline_from_json(quick_pipeline(3), "pipeline.json", shared_default_material_database()),
+                 o);
     ADD_FAILURE() << "a second writer ran";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("is being written by another finforge"), std::string::npos)

@@ -8,7 +8,7 @@ namespace {
 FinDesign paper_fin(double modulus_pa) {
   FinDesign d;
   d.fin.thickness_m = 0.0003;
-  d.fin.youngs_modulus_pa = modulus_pa;
+  d.fin.material.youngs_modulus_pa = modulus_pa;
   return d;
 }
 

@@ -14,9 +14,9 @@ namespace {
 
 std::vector<FinDesign> three_stiffnesses() {
   std::vector<FinDesign> designs(3);
-  designs[0].fin.youngs_modulus_pa = 2e6;
-  designs[1].fin.youngs_modulus_pa = 13e6;
-  designs[2].fin.youngs_modulus_pa = 1.9e9;
+  designs[0].fin.material.youngs_modulus_pa = 2e6;
+  designs[1].fin.material.youngs_modulus_pa = 13e6;
+  designs[2].fin.material.youngs_modulus_pa = 1.9e9;
   for (auto& d : designs) d.simulation.duration_s = 3.0;
   return designs;
 }

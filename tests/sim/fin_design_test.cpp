@@ -11,7 +11,7 @@ namespace {
 TEST(FinStiffness, MatchesThePapersFixedShapeOptimum) {
   // 1.9 GPa, 8 x 2.5 cm: the paper reports 1.35e-3 N m (with h = 0.3 mm, l = the whole fin).
   FinDef fin;
-  fin.youngs_modulus_pa = 1.9e9;
+  fin.material.youngs_modulus_pa = 1.9e9;
   fin.length_m = 0.08;
   fin.height_m = 0.025;
   fin.thickness_m = 0.0003;
@@ -21,7 +21,7 @@ TEST(FinStiffness, MatchesThePapersFixedShapeOptimum) {
 TEST(FinStiffness, MatchesThePapersEvolvedShape) {
   // 7.55 GPa, 14 x 1.43 cm: the paper reports 1.73e-3 N m.
   FinDef fin;
-  fin.youngs_modulus_pa = 7.55e9;
+  fin.material.youngs_modulus_pa = 7.55e9;
   fin.length_m = 0.14;
   fin.height_m = 0.0143;
   fin.thickness_m = 0.0003;
@@ -65,8 +65,8 @@ TEST(Validate, RejectsEveryOutOfRangeInput) {
   // Values that pass "> 0" but no robot has: they would trip ODE's assertions or never finish.
   rejects([](FinDesign& d) { d.fin.thickness_m = 5e-324; });
   rejects([](FinDesign& d) { d.fin.thickness_m = 1e308; });
-  rejects([](FinDesign& d) { d.fin.density_kg_m3 = 1e-300; });
-  rejects([](FinDesign& d) { d.fin.youngs_modulus_pa = 1e308; });
+  rejects([](FinDesign& d) { d.fin.material.density_kg_m3 = 1e-300; });
+  rejects([](FinDesign& d) { d.fin.material.youngs_modulus_pa = 1e308; });
   rejects([](FinDesign& d) { d.body.mass_kg = 1e308; });
   rejects([](FinDesign& d) { d.body.surge_drag_coefficient = 0; });
   rejects([](FinDesign& d) { d.simulation.time_step_s = 5e-324; });
@@ -76,7 +76,7 @@ TEST(Validate, RejectsEveryOutOfRangeInput) {
     d.simulation.time_step_s = 1e-4;
   });
   rejects([](FinDesign& d) { d.fin.thickness_m = -1e-3; });
-  rejects([](FinDesign& d) { d.fin.youngs_modulus_pa = 0; });
+  rejects([](FinDesign& d) { d.fin.material.youngs_modulus_pa = 0; });
   rejects([](FinDesign& d) { d.fin.segments = 0; });
   rejects([](FinDesign& d) { d.fin.segments = 51; });
   rejects([](FinDesign& d) { d.simulation.time_step_s = 0; });
@@ -91,13 +91,13 @@ TEST(Validate, RejectsEveryOutOfRangeInput) {
 TEST(DesignFile, RoundTripsEveryField) {
   FinDesign d;
   d.description = "round trip";
-  d.fin.youngs_modulus_pa = 0.75e9;
+  d.fin.material.youngs_modulus_pa = 0.75e9;
   d.fin.segments = 7;
-  d.fin.material_code = "RGD8530-DM";
+  d.fin.material.code = "RGD8530-DM";
   d.gait.bias_rad = 0.1;
   d.body.surge_drag_coefficient = 0.21;
   d.simulation.hydro_distribution = HydroDistribution::kDistributed;
-  const FinDesign back = design_from_json(design_to_json(d), "test");
+  const FinDesign back = design_from_json(design_to_json(d), "test", nullptr);
   const nlohmann::json a = design_to_json(back).flatten(), b = design_to_json(d).flatten();
   ASSERT_EQ(a.size(), b.size());
   for (const auto& [key, value] : b.items()) {
@@ -109,15 +109,16 @@ TEST(DesignFile, RoundTripsEveryField) {
     }
   }
   EXPECT_EQ(back.fin.segments, 7);
-  EXPECT_EQ(back.fin.material_code, "RGD8530-DM");
-  EXPECT_NEAR(back.fin.youngs_modulus_pa, 0.75e9, 1e-3);
+  EXPECT_EQ(back.fin.material.code, "RGD8530-DM");
+  EXPECT_NEAR(back.fin.material.youngs_modulus_pa, 0.75e9, 1e-3);
 }
 
 TEST(DesignFile, RejectsUnknownKeysAtAnyLevel) {
-  EXPECT_THROW(design_from_json(nlohmann::json::parse(R"({"fin": {"lenght_cm": 8}})"), "t"), InputError);
-  EXPECT_THROW(design_from_json(nlohmann::json::parse(R"({"fins": {}})"), "t"), InputError);
+  EXPECT_THROW(design_from_json(nlohmann::json::parse(R"({"fin": {"lenght_cm": 8}})"), "t", nullptr),
+               InputError);
+  EXPECT_THROW(design_from_json(nlohmann::json::parse(R"({"fins": {}})"), "t", nullptr), InputError);
   try {
-    design_from_json(nlohmann::json::parse(R"({"fin": {"lenght_cm": 8}})"), "d.json");
+    design_from_json(nlohmann::json::parse(R"({"fin": {"lenght_cm": 8}})"), "d.json", nullptr);
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("d.json: fin.lenght_cm: unknown key"), std::string::npos)
         << e.what();
@@ -125,17 +126,21 @@ TEST(DesignFile, RejectsUnknownKeysAtAnyLevel) {
 }
 
 TEST(DesignFile, RejectsWrongTypesAndBadValues) {
-  EXPECT_THROW(design_from_json(nlohmann::json::parse(R"({"fin": {"length_cm": "8"}})"), "t"), InputError);
-  EXPECT_THROW(design_from_json(nlohmann::json::parse(R"({"fin": {"segments": 2.5}})"), "t"), InputError);
-  EXPECT_THROW(design_from_json(nlohmann::json::parse(R"({"fin": {"youngs_modulus_gpa": -1}})"), "t"),
+  EXPECT_THROW(design_from_json(nlohmann::json::parse(R"({"fin": {"length_cm": "8"}})"), "t", nullptr),
                InputError);
-  EXPECT_THROW(design_from_json(nlohmann::json::parse(R"({"simulation": {"hydro_forces": "cfd"}})"), "t"),
+  EXPECT_THROW(design_from_json(nlohmann::json::parse(R"({"fin": {"segments": 2.5}})"), "t", nullptr),
                InputError);
-  EXPECT_THROW(design_from_json(nlohmann::json::parse(R"([1, 2])"), "t"), InputError);
+  EXPECT_THROW(
+      design_from_json(nlohmann::json::parse(R"({"fin": {"youngs_modulus_gpa": -1}})"), "t", nullptr),
+      InputError);
+  EXPECT_THROW(
+      design_from_json(nlohmann::json::parse(R"({"simulation": {"hydro_forces": "cfd"}})"), "t", nullptr),
+      InputError);
+  EXPECT_THROW(design_from_json(nlohmann::json::parse(R"([1, 2])"), "t", nullptr), InputError);
 }
 
 TEST(DesignFile, PartialFilesTakeDefaults) {
-  const FinDesign d = design_from_json(nlohmann::json::parse(R"({"fin": {"length_cm": 14}})"), "t");
+  const FinDesign d = design_from_json(nlohmann::json::parse(R"({"fin": {"length_cm": 14}})"), "t", nullptr);
   EXPECT_DOUBLE_EQ(d.fin.length_m, 0.14);
   EXPECT_DOUBLE_EQ(d.fin.height_m, FinDef{}.height_m);
 }

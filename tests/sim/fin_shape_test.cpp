@@ -17,7 +17,7 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 
 FinBand band(double end, double modulus_pa, double density = 1170.0) {
-  return {end, modulus_pa, density, 0.0, 0.0, ""};
+  return {end, {"", modulus_pa, density}};
 }
 
 FinDesign short_design() {
@@ -51,7 +51,8 @@ TEST(FinShape, AUniformFinWrittenAsProfileTaperAndBandsIsBitIdenticalToTheRectan
   written.fin.span_profile = {
       {0.0, plain.fin.height_m}, {0.5, plain.fin.height_m}, {1.0, plain.fin.height_m}};
   written.fin.tip_thickness_m = plain.fin.thickness_m;
-  written.fin.bands = {band(0.4, plain.fin.youngs_modulus_pa), band(1.0, plain.fin.youngs_modulus_pa)};
+  written.fin.bands = {band(0.4, plain.fin.material.youngs_modulus_pa),
+                       band(1.0, plain.fin.material.youngs_modulus_pa)};
   EXPECT_TRUE(is_uniform(written.fin));
   expect_same_result(simulate(make_model(plain)), simulate(make_model(written)));
 }
@@ -78,7 +79,8 @@ TEST(FinShape, TaperedStiffnessMatchesTheClosedFormIntegral) {
   FinDef fin;
   fin.thickness_m = 1.5e-3;
   fin.tip_thickness_m = 0.6e-3;
-  const double h0 = fin.thickness_m, h1 = fin.tip_thickness_m, E = fin.youngs_modulus_pa, d = fin.height_m;
+  const double h0 = fin.thickness_m, h1 = fin.tip_thickness_m, E = fin.material.youngs_modulus_pa,
+               d = fin.height_m;
   const double compliance = 12.0 * fin.length_m / (E * d * (h1 - h0)) * (0.5 / (h0 * h0) - 0.5 / (h1 * h1));
   EXPECT_NEAR(fin_stiffness(fin), 1.0 / compliance, 1e-9 / compliance);
 }
@@ -94,7 +96,7 @@ TEST(FinShape, SegmentMassesAndAddedMassesIntegrateTheTrapezoid) {
     added += c.added_mass_kg[i];
   }
   const double L = d.fin.length_m, d0 = 0.02, d1 = 0.03;
-  EXPECT_NEAR(plate, d.fin.density_kg_m3 * d.fin.thickness_m * L * 0.5 * (d0 + d1), 1e-15);
+  EXPECT_NEAR(plate, d.fin.material.density_kg_m3 * d.fin.thickness_m * L * 0.5 * (d0 + d1), 1e-15);
   EXPECT_NEAR(added, 0.25 * kPi * d.water.density_kg_m3 * L * (d0 * d0 + d0 * d1 + d1 * d1) / 3.0, 1e-12);
   EXPECT_LT(c.plate_mass_kg[0], c.plate_mass_kg[3]);  // the flare puts the mass aft
   // The tip force acts with the trailing-edge span.
@@ -122,7 +124,7 @@ TEST(FinShape, ATaperedGradedFinConvergesInTheNumberOfSegments) {
 
 std::string error_of(const std::string& fin_json) {
   try {
-    design_from_json(nlohmann::json::parse(R"({"fin": )" + fin_json + "}"), "d.json");
+    design_from_json(nlohmann::json::parse(R"({"fin": )" + fin_json + "}"), "d.json", nullptr);
   } catch (const InputError& e) {
     return e.what();
   }
@@ -153,7 +155,7 @@ TEST(FinShape, BadProfilesTapersAndBandsAreRefusedNamingTheField) {
 
 TEST(FinShape, TheDesignFileKeepsTheShapeThroughARoundTrip) {
   const FinDesign d = graded_design(7);
-  const FinDesign again = design_from_json(design_to_json(d), "again");
+  const FinDesign again = design_from_json(design_to_json(d), "again", nullptr);
   expect_same_result(simulate(make_model(d)), simulate(make_model(again)));
   EXPECT_EQ(design_to_json(again), design_to_json(d));
 }

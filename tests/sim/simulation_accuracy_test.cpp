@@ -18,7 +18,7 @@ class StepConvergence : public testing::TestWithParam<double> {};
 
 TEST_P(StepConvergence, DefaultStepIsWithinOnePercentOfAQuarterStep) {
   FinDesign d;
-  d.fin.youngs_modulus_pa = GetParam();
+  d.fin.material.youngs_modulus_pa = GetParam();
   const double coarse = mean_speed(d);
   d.simulation.time_step_s /= 4.0;
   const double fine = mean_speed(d);
@@ -31,7 +31,7 @@ TEST(SegmentConvergence, TenOrMoreSegmentsAgreeWithFiftyWithinTwoPercent) {
   // Documented tolerance: results for N >= 10 lie within 2 % of N = 50 (README, "Segments").
   for (const double modulus : {13e6, 1.9e9}) {
     FinDesign d;
-    d.fin.youngs_modulus_pa = modulus;
+    d.fin.material.youngs_modulus_pa = modulus;
     d.fin.segments = 50;
     const double reference = mean_speed(d);
     for (const int n : {10, 20}) {

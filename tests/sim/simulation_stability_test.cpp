@@ -15,7 +15,7 @@ TEST_P(StabilityCorner, StaysFiniteAndPhysical) {
   const auto [segments, modulus_pa, step_s] = GetParam();
   FinDesign d;
   d.fin.segments = segments;
-  d.fin.youngs_modulus_pa = modulus_pa;
+  d.fin.material.youngs_modulus_pa = modulus_pa;
   d.simulation.time_step_s = step_s;
   // The fine step on the long chain costs most; one whole cycle still exercises it fully.
   d.simulation.duration_s = (segments >= 20 && step_s < 1e-3) ? 1.2 : 3.0;
@@ -37,7 +37,7 @@ TEST(Stability, DistributedForcesAreStableOnTheLongChain) {
   for (const double modulus : {0.1e6, 50e9}) {
     FinDesign d;
     d.fin.segments = 50;
-    d.fin.youngs_modulus_pa = modulus;
+    d.fin.material.youngs_modulus_pa = modulus;
     d.simulation.hydro_distribution = HydroDistribution::kDistributed;
     d.simulation.time_step_s = 5e-3;
     d.simulation.duration_s = 3.0;

@@ -71,7 +71,7 @@ TEST(Simulate, IntermediateStiffnessSwimsFastest) {
   // The paper's central finding, on the printed 1 mm fin: a floppy and a rigid fin are both slower.
   const auto speed_at = [](double modulus_pa) {
     FinDesign d;
-    d.fin.youngs_modulus_pa = modulus_pa;
+    d.fin.material.youngs_modulus_pa = modulus_pa;
     const SimulationResult r = run(d);
     EXPECT_TRUE(r.valid) << r.error;
     return r.mean_speed_m_s;
@@ -135,7 +135,7 @@ TEST(Simulate, ServoTracksTheCommandedSinusoid) {
 
 TEST(Simulate, StiffFinMovesAsOneRigidPlate) {
   FinDesign d;
-  d.fin.youngs_modulus_pa = 50e9;
+  d.fin.material.youngs_modulus_pa = 50e9;
   d.fin.thickness_m = 0.002;
   d.fin.segments = 5;
   d.simulation.duration_s = 2.0;
@@ -145,7 +145,7 @@ TEST(Simulate, StiffFinMovesAsOneRigidPlate) {
 
 TEST(Simulate, SoftFinBendsUnderTheWater) {
   FinDesign d;
-  d.fin.youngs_modulus_pa = 10e6;
+  d.fin.material.youngs_modulus_pa = 10e6;
   d.simulation.duration_s = 3.0;
   const double max_passive = max_passive_joint_angle(d);
   EXPECT_GT(max_passive, 3.0 * kDeg);

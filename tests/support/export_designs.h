@@ -8,7 +8,7 @@ namespace finforge::testing_support {
 
 inline FinDesign printed_fin(const std::string& material = "FLX9885-DM") {
   FinDesign d;  // 8 x 2.5 x 0.1 cm
-  d.fin.material_code = material;
+  d.fin.material.code = material;
   return d;
 }
 
@@ -36,10 +36,10 @@ inline FinDesign graded_fin() {
   d.fin.thickness_m = 1.5e-3;
   d.fin.tip_thickness_m = 0.8e-3;
   d.fin.span_profile = {{0.0, 0.020}, {1.0, 0.032}};
-  d.fin.bands = {{0.35, 16.9e6, 1160.0, 0.0, 0.0, "FLX9895-DM"},
-                 {0.7, 9.09e6, 1160.0, 0.0, 0.0, "FLX9885-DM"},
-                 {1.0, 5.29e6, 1160.0, 0.0, 0.0, "FLX9870-DM"}};
-  d.fin.material_code = "FLX9895-DM";
+  d.fin.bands = {{0.35, {"FLX9895-DM", 16.9e6, 1160.0}},
+                 {0.7, {"FLX9885-DM", 9.09e6, 1160.0}},
+                 {1.0, {"FLX9870-DM", 5.29e6, 1160.0}}};
+  d.fin.material.code = "FLX9895-DM";
   return d;
 }
 

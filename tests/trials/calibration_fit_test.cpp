@@ -65,7 +65,7 @@ Lab simulated_lab(double true_drag, double true_thrust, double noise, unsigned s
     PlannedFin f;
     f.id = std::to_string(e_gpa);
     f.id.insert(0, 1, 'E');
-    f.design.fin.youngs_modulus_pa = e_gpa * 1e9;
+    f.design.fin.material.youngs_modulus_pa = e_gpa * 1e9;
     f.design.simulation.duration_s = 6.0;
     lab.plan.fins.push_back(f);
     FinDesign t = f.design;
@@ -147,8 +147,8 @@ TEST(SpeedInterval, CombinesTheCalibrationTheModulusRangeAndTheThickness) {
   EXPECT_NEAR(c.high_cm_s - c.nominal_cm_s, c.quantile * c.sd_cm_s, 1e-12);  // only the calibration's part
 
   FinDesign bound = plain;
-  bound.fin.material_code = "FLX9895-DM";
-  bound.fin.youngs_modulus_pa = default_material_database().at("FLX9895-DM").nominal_modulus_pa();
+  bound.fin.material.code = "FLX9895-DM";
+  bound.fin.material.youngs_modulus_pa = default_material_database().at("FLX9895-DM").nominal_modulus_pa();
   const SpeedInterval b = predict_speed_interval(default_material_database(), bound, pool);
   EXPECT_EQ(b.simulations, 5);
   EXPECT_GT(b.modulus_sd_cm_s, 0.0);

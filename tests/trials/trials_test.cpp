@@ -77,8 +77,8 @@ std::vector<std::string> three_fins(const std::filesystem::path& dir) {
   std::vector<std::string> files;
   for (const char* code : {"FLX9860-DM", "FLX9885-DM", "RGD835"}) {
     FinDesign d;
-    d.fin.material_code = code;
-    d.fin.youngs_modulus_pa = default_material_database().at(code).nominal_modulus_pa();
+    d.fin.material.code = code;
+    d.fin.material.youngs_modulus_pa = default_material_database().at(code).nominal_modulus_pa();
     d.simulation.duration_s = 6.0;
     files.push_back((dir / (std::string(code) + ".json")).string());
     write_design_file(files.back(), d);
@@ -121,15 +121,16 @@ TEST(TrialPlan, PlansEveryFinWithItsPredictionAndWritesTheThreeFiles) {
       "distance_m,predicted_speed_cm_s,predicted_min_cm_s,predicted_max_cm_s,expected_time_s,measured_time_s,"
       "measured_distance_m,notes");
   EXPECT_NE(read_text(dir / "out" / "sheet.html").find("Water temperature"), std::string::npos);
-  const TrialPlan back =
-      plan_from_json(parse_json_text(read_text(dir / "out" / "plan.json"), "plan"), "plan");
+  const TrialPlan back = plan_from_json(parse_json_text(read_text(dir / "out" / "plan.json"), "plan"), "plan",
+                                        &default_material_database());
   ASSERT_EQ(back.trials.size(), plan.trials.size());
   for (std::size_t i = 0; i < plan.trials.size(); ++i) EXPECT_EQ(back.trials[i].fin, plan.trials[i].fin);
   for (std::size_t i = 0; i < plan.fins.size(); ++i) {
     EXPECT_EQ(back.fins[i].id, plan.fins[i].id);
     EXPECT_DOUBLE_EQ(back.fins[i].predicted_cm_s, plan.fins[i].predicted_cm_s);
-    EXPECT_NEAR(back.fins[i].design.fin.youngs_modulus_pa / plan.fins[i].design.fin.youngs_modulus_pa, 1.0,
-                1e-12);
+    EXPECT_NEAR(back.fins[i].design.fin.material.youngs_modulus_pa /
+                    plan.fins[i].design.fin.material.youngs_modulus_pa,
+                1.0, 1e-12);
   }
 }
 
@@ -149,14 +150,14 @@ TEST(TrialPlan, BlindSheetShowsCodesOnlyAndTheKeyAndAnalysisDecodeThem) {
     // Neither the operator's CSV nor the sheet names a fin, its material or a prediction.
     for (const std::string& text : {csv, sheet}) {
       EXPECT_EQ(text.find(f.id), std::string::npos) << f.id;
-      EXPECT_EQ(text.find(f.design.fin.material_code), std::string::npos) << f.design.fin.material_code;
+      EXPECT_EQ(text.find(f.design.fin.material.code), std::string::npos) << f.design.fin.material.code;
     }
     EXPECT_NE(read_text(dir / "out" / "key.html").find(f.id), std::string::npos);
   }
   EXPECT_EQ(sheet.find("predicted"), std::string::npos);
   EXPECT_EQ(sheet.find("expected"), std::string::npos);
-  const TrialPlan back =
-      plan_from_json(parse_json_text(read_text(dir / "out" / "plan.json"), "plan"), "plan");
+  const TrialPlan back = plan_from_json(parse_json_text(read_text(dir / "out" / "plan.json"), "plan"), "plan",
+                                        &default_material_database());
   ASSERT_TRUE(back.def.blind);
   const auto trials =
       read_filled_sheet(filled_sheet(back, [](const PlannedFin&) { return 2.0; }), "sheet", back);
@@ -192,7 +193,8 @@ TEST(TrialAnalysis, CalibrationRecoversTheDragThatMadeTheMeasurements) {
   EXPECT_DOUBLE_EQ(a.spearman, 1.0);  // same model, same order
   EXPECT_TRUE(a.missing_trials.empty());
   write_trial_analysis(a, (dir / "analysis").string());
-  const FinDesign calibrated = read_design_file((dir / "analysis" / "calibrated.json").string());
+  const FinDesign calibrated =
+      read_design_file((dir / "analysis" / "calibrated.json").string(), &default_material_database());
   EXPECT_NEAR(calibrated.body.surge_drag_coefficient, a.calibration.drag_after, 1e-9);
   const auto json = parse_json_text(read_text(dir / "analysis" / "analysis.json"), "analysis");
   for (const char* key : {"fin", "n", "mean_speed_cm_s", "sd_cm_s", "ci95_cm_s", "predicted_speed_cm_s"})
