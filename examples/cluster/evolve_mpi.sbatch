@@ -1,7 +1,7 @@
 #!/bin/bash
 # One MPI job: every rank simulates, rank 0 also runs the optimiser and writes the folder.
 # Submit from the project root:  sbatch examples/cluster/evolve_mpi.sbatch
-# The outputs are the same bytes as `finforge evolve` on one machine (README, "On a cluster").
+# The outputs are the same bytes as `finforge evolve` on one machine (docs/cluster.md).
 #SBATCH --job-name=finforge-evolve
 #SBATCH --ntasks=64
 #SBATCH --cpus-per-task=1

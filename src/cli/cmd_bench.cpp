@@ -76,7 +76,7 @@ void register_bench(CLI::App& app, int& status) {
   c->add_option("--seconds", args->seconds, "minimum measuring time per case, s [default 3]");
   c->add_option("--design", args->design, "the design to time instead of the paper fin (a shaped fin, say)");
   c->add_flag("--optimizers", args->optimizers,
-              "instead: simulations each optimiser needs to reach the best known fitness (README table)");
+              "instead: simulations each optimiser needs to reach the best known fitness (docs/results.md)");
   c->add_option("--seeds", args->seeds, "--optimizers: runs per algorithm and problem [default 10]");
   c->add_option("--threads", args->threads, "--optimizers: runs in parallel [default 0: all cores]");
   c->add_option("--examples", args->examples,

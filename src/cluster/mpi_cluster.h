@@ -40,7 +40,7 @@ int serve_simulations();
 ComputeBackend make_mpi_backend(const ExperimentDef& experiment, const Problem& problem);
 
 // How many simulations each rank ran in this process's last batches (rank 0 first): for the
-// measurements of the README.
+// measurements of docs/cluster.md.
 std::vector<long> simulations_per_rank();
 
 }  // namespace finforge::cluster

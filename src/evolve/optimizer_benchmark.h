@@ -46,7 +46,7 @@ struct BenchmarkOptions {
   std::function<void(const std::string&)> on_progress;
 };
 
-// The three problems of the README's table, read from `examples_dir`: paper_ga.json,
+// The three problems of docs/results.md's table, read from `examples_dir`: paper_ga.json,
 // paper_morphology.json and printable_ga.json.
 std::vector<BenchmarkProblem> standard_benchmark_problems(const std::string& examples_dir,
                                                           std::shared_ptr<const MaterialDatabase> database);

@@ -1,4 +1,4 @@
-# The Python package `finforge` (README, "From Python"): pybind11 over the same libraries as the command
+# The Python package `finforge` (docs/commands.md, "From Python"): pybind11 over the same libraries as the command
 # line. Built into build/python/finforge/ (PYTHONPATH=build/python), installed by `cmake --install`.
 # NO_EXTRAS: no link-time optimisation (a slow serial link on 2 cores; nothing here is hot).
 pybind11_add_module(finforge_python NO_EXTRAS module.cpp gil.cpp json_convert.cpp bind_sim.cpp bind_evolve.cpp

@@ -71,7 +71,7 @@ struct BodyDef {
   double yaw_inertia_kg_m2 = 1.554e-4;          // kg m^2; > 0; ellipsoid m (a^2 + b^2) / 5
   double wetted_area_m2 = 0.01617;              // m^2; > 0; ellipsoid surface (Thomsen's formula)
   double lateral_area_m2 = 0.005498;            // m^2; > 0; side projection, pi a c
-  double surge_drag_coefficient = 0.30;         // C_D on wetted area; >= 0; calibrated (README)
+  double surge_drag_coefficient = 0.30;         // C_D on wetted area; >= 0; calibrated (docs/physics-sources.md)
   double sway_drag_coefficient = 1.0;           // on lateral area; >= 0; a bluff side at Re ~ 1e3-1e4
   double yaw_drag_coefficient_n_m_s2 = 3.0e-4;  // C_M in M = -C_M w|w|, N m s^2; >= 0;
                                                 // = rho C_sway (2c) a^4 / 4 for a plate of the side area
@@ -120,7 +120,7 @@ constexpr double kMinTimeStepS = 1e-5;
 constexpr double kMaxSteps = 1e7;
 
 // Throws InputError naming the first field (as in the JSON file: "fin.length_cm") that is out of its
-// physical range (fin_design.cpp lists them; the README's design-file section too).
+// physical range (fin_design.cpp lists them; docs/commands.md, "The design file", too).
 void validate(const FinDesign& design);
 
 // The modulus the plate bends with: the fin material's (fin_material.h).

@@ -1,6 +1,6 @@
 // The statistics of tank trials: Student t quantiles, confidence intervals, Spearman's rank
 // correlation and the power of a two-sample t test, from first principles. Boost.Math (Debian 12) has
-// these distributions too; the README ("Dependencies") says why they are still written here.
+// these distributions too; the README ("Dependencies, and why each") says why they are still written here.
 #pragma once
 
 #include <vector>

@@ -83,6 +83,16 @@ TEST(CliRun, DefaultRunEndsWithConsistentOutputsAndAReportThatLoadsInABrowser) {
   EXPECT_NE(report.find(material), std::string::npos);
   EXPECT_EQ(report.find("http://"), report.find("http://www.w3.org"));  // nothing fetched but SVG namespaces
   expect_report_loads_in_a_browser(dir);
+  // The README's headline picture shows this run: scripts/headline_picture.sh recorded what it shows.
+  const auto shown = nlohmann::json::parse(read_text(FINFORGE_SOURCE_DIR "/docs/report.json"));
+  const auto results = nlohmann::json::parse(read_text(dir / "evolve" / "results.json"));
+  const std::string stale = " (docs/report.png is stale: run scripts/headline_picture.sh)";
+  EXPECT_EQ(shown["chosen_material"], material) << stale;
+  EXPECT_NEAR(shown["printed_thickness_mm"].get<double>(), printable["fin"]["thickness_mm"].get<double>(),
+              1e-3)
+      << stale;
+  EXPECT_NEAR(shown["evolved_best_cm_s"].get<double>(), results["best"]["fitness_cm_s"].get<double>(), 1e-3)
+      << stale;
 }
 
 TEST(CliRun, AFailedMiddleStageKeepsEarlierOutputsAndResumeFinishes) {

@@ -1,4 +1,4 @@
-# The seeded mutation fuzzer (README, "Checks"): a short run of every reader in the suite; CI runs more
+# The seeded mutation fuzzer (docs/development.md, "Checks"): a short run of every reader in the suite; CI runs more
 # under AddressSanitizer and UndefinedBehaviorSanitizer (scripts/fuzz.sh).
 add_executable(fuzz_readers fuzz_readers.cpp)
 target_link_libraries(fuzz_readers PRIVATE finforge_pipeline)

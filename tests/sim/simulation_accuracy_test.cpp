@@ -28,7 +28,7 @@ TEST_P(StepConvergence, DefaultStepIsWithinOnePercentOfAQuarterStep) {
 INSTANTIATE_TEST_SUITE_P(AcrossModuli, StepConvergence, testing::Values(1e6, 13e6, 100e6, 1.9e9, 50e9));
 
 TEST(SegmentConvergence, TenOrMoreSegmentsAgreeWithFiftyWithinTwoPercent) {
-  // Documented tolerance: results for N >= 10 lie within 2 % of N = 50 (README, "Segments").
+  // Documented tolerance: results for N >= 10 lie within 2 % of N = 50 (docs/physics.md, "Segments").
   for (const double modulus : {13e6, 1.9e9}) {
     FinDesign d;
     d.fin.material.youngs_modulus_pa = modulus;
