@@ -14,10 +14,10 @@
 #include <array>
 #include <cmath>
 #include <numbers>
-#include <regex>
 #include <sstream>
 #include <stdexcept>
 
+#include "core/files.h"
 #include "core/units.h"
 
 namespace finforge {
@@ -156,21 +156,34 @@ void validate_holes(const FinDef& fin, const TabDef& tab) {
 }  // namespace
 
 void parse_holes(const std::string& text, const std::string& field, TabDef& tab) {
-  static const std::regex pattern(R"(^\s*(\d+)\s*x\s*([^@]+)@\s*(.+)$)");
-  std::smatch m;
-  if (!std::regex_match(text, m, pattern))
-    throw InputError(field + ": '" + text +
+  // Split by hand, not by std::regex: its recursive matcher overflows the stack on a long value.
+  const auto refuse = [&] {
+    throw InputError(field + ": '" + clip_for_message(text) +
                      "' is not a hole pattern (expected COUNTxDIAMETER@SPACING, e.g. 2x2mm@10mm)");
-  const std::string digits = m[1].str();
+  };
+  if (text.size() > 100) refuse();
+  const auto trim = [](std::string s) {
+    const auto a = s.find_first_not_of(" \t"), b = s.find_last_not_of(" \t");
+    return a == std::string::npos ? std::string() : s.substr(a, b - a + 1);
+  };
+  const std::size_t x = text.find('x'), at = text.find('@');
+  if (x == std::string::npos || at == std::string::npos || at < x ||
+      text.find('@', at + 1) != std::string::npos)
+    refuse();
+  const std::string digits = trim(text.substr(0, x)), diameter = trim(text.substr(x + 1, at - x - 1)),
+                    spacing = trim(text.substr(at + 1));
+  if (digits.empty() || diameter.empty() || spacing.empty() ||
+      digits.find_first_not_of("0123456789") != std::string::npos)
+    refuse();
   const int count = digits.size() > 2 ? 99 : std::stoi(digits);  // "99999999999x..." must not overflow stoi
   if (count < 1 || count > 8)
     throw InputError(field + ": " + digits + " holes is out of range (expected 1 .. 8)");
   tab.hole_count = count;
-  tab.hole_diameter_m = parse_quantity(m[2].str(), Dimension::kLength, field + " diameter");
-  tab.hole_spacing_m = parse_quantity(m[3].str(), Dimension::kLength, field + " spacing");
+  tab.hole_diameter_m = parse_quantity(diameter, Dimension::kLength, field + " diameter");
+  tab.hole_spacing_m = parse_quantity(spacing, Dimension::kLength, field + " spacing");
   if (!(tab.hole_diameter_m > 0))
-    throw InputError(field + ": diameter '" + m[2].str() + "' is not positive (expected > 0)");
-  if (tab.hole_spacing_m < 0) throw InputError(field + ": spacing '" + m[3].str() + "' is negative");
+    throw InputError(field + ": diameter '" + diameter + "' is not positive (expected > 0)");
+  if (tab.hole_spacing_m < 0) throw InputError(field + ": spacing '" + spacing + "' is negative");
 }
 
 std::string SolidCheck::failure() const {

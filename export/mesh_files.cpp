@@ -12,35 +12,13 @@
 #include <memory>
 #include <stdexcept>
 
+#include "core/files.h"
 #include "core/uuid.h"
 
 namespace finforge {
 namespace {
 
 constexpr double kMmPerM = 1000.0;
-
-std::string temporary_path_for(const std::string& path) {
-  const std::filesystem::path p(path);
-  std::string name = ".";  // built by appending: GCC 12 warns falsely (-Wrestrict) on "." + string
-  name += p.filename().string();
-  name += ".tmp";
-  name += std::to_string(::getpid());
-  return (p.parent_path() / name).string();
-}
-
-// Writes through `write(temporary)` and renames; removes the temporary on any failure.
-template <typename Write>
-void replace_atomically(const std::string& path, Write write) {
-  const std::string temporary = temporary_path_for(path);
-  try {
-    write(temporary);
-    std::filesystem::rename(temporary, path);
-  } catch (...) {
-    std::error_code ignored;
-    std::filesystem::remove(temporary, ignored);
-    throw;
-  }
-}
 
 // ---- STL through assimp ----
 
@@ -114,11 +92,15 @@ std::string read_string(Get get) {
 
 void write_stl(const std::string& path, const TriangleMesh& mesh, bool ascii) {
   const std::unique_ptr<aiScene> scene = scene_of(mesh);
-  replace_atomically(path, [&](const std::string& temporary) {
-    Assimp::Exporter exporter;
-    if (exporter.Export(scene.get(), ascii ? "stl" : "stlb", temporary) != aiReturn_SUCCESS)
-      throw std::runtime_error("stl: writing " + path + " failed: " + exporter.GetErrorString());
-  });
+  // Into memory, then the one atomic write (core/files.h): a full disk keeps the earlier file.
+  Assimp::Exporter exporter;
+  const aiExportDataBlob* blob = exporter.ExportToBlob(scene.get(), ascii ? "stl" : "stlb");
+  if (blob == nullptr)
+    throw std::runtime_error("stl: writing " + path + " failed: " + exporter.GetErrorString());
+  std::string bytes;
+  for (const aiExportDataBlob* b = blob; b != nullptr; b = b->next)
+    bytes.append(static_cast<const char*>(b->data), b->size);
+  write_file_atomically(path, bytes);
 }
 
 namespace {
@@ -221,11 +203,14 @@ void write_3mf(const std::string& path, const PrintJob& job) {
         "setting the build's UUID", model.p);
   for (const auto& [key, value] : job.metadata)
     check(lib3mf_model_addmetadatautf8(model.p, key.c_str(), value.c_str()), "adding metadata", model.p);
-  replace_atomically(path, [&](const std::string& temporary) {
-    Handle writer;
-    check(lib3mf_model_querywriter(model.p, "3mf", &writer.p), "making a writer", model.p);
-    check(lib3mf_writer_writetofileutf8(writer.p, temporary.c_str()), ("writing " + path).c_str(), writer.p);
-  });
+  Handle writer;
+  check(lib3mf_model_querywriter(model.p, "3mf", &writer.p), "making a writer", model.p);
+  ULONG64 size = 0;
+  check(lib3mf_writer_getstreamsize(writer.p, &size), ("sizing " + path).c_str(), writer.p);
+  std::string bytes(static_cast<std::size_t>(size), '\0');
+  check(lib3mf_writer_writetobuffer(writer.p, reinterpret_cast<BYTE*>(bytes.data()), size),
+        ("writing " + path).c_str(), writer.p);
+  write_file_atomically(path, bytes);
 }
 
 TriangleMesh read_stl(const std::string& path) {

@@ -20,6 +20,10 @@ echo '{"fin": {"density_kg_m3": 1e-300}}' > denormal_density.json
 echo '{"simulation": {"duration_s": 1e9}}' > endless.json
 echo '{"water": {"density_kg_m3": 1e308}}' > dense_water.json
 printf '\xEF\xBB\xBFtrial,block,fin,measured_time_s,measured_distance_m,notes\r\n' > bom.csv
+echo '{"fin": {"segments": 3, "segments": 40}}' > duplicate_key.json
+rm -f fifo_in.json && mkfifo fifo_in.json  # an input that would block a reader for ever
+cp "$ex/trials/paper_six_fins/1_flx980.json" "$(printf 'x\001y.json')"  # a control character in a fin's name
+mkdir -p user_folder && echo "the user's" > user_folder/report.html  # a folder finforge did not make
 rm -f device_out && mkfifo device_out  # an output path that is not a regular file (never a real device)
 "$bin" trials plan "$ex/printed_fin.json" --replicates 2 --out plan_dir >/dev/null 2>&1
 declare -A counts
@@ -66,6 +70,21 @@ check unknown-flag "" "$bin" simulate --bogus
 check export-huge out_x.stl "$bin" export huge_thickness.json --format stl --force --out out_x.stl
 check sheet-bom-crlf-header "" "$bin" trials analyze plan_dir/plan.json bom.csv --out out_a
 check out-is-a-file "" sh -c "touch out_f && '$bin' evolve '$ex/quick.json' --out out_f --quiet"
+# The outside battery's classes (issue "An outside battery of 15 540 cases").
+check holes-30000 out_h.3mf "$bin" export "$ex/trials/paper_six_fins/1_flx980.json" --format 3mf --out out_h.3mf --holes "$(head -c 30000 /dev/zero | tr '\0' 2)x2mm@10mm"
+check run-into-users-folder "" sh -c "'$bin' run --quiet --out user_folder; rc=\$?; grep -q \"the user's\" user_folder/report.html || exit 99; exit \$rc"
+check evolve-into-users-folder "" sh -c "'$bin' evolve '$ex/quick.json' --quiet --out user_folder; rc=\$?; test -e user_folder/history.csv && exit 99; exit \$rc"
+check export-over-its-input "" sh -c "cp '$ex/trials/paper_six_fins/1_flx980.json' out_in.json && '$bin' export out_in.json --format stl --out out_in.json"
+check trajectory-over-its-input "" sh -c "cp '$ex/paper_fin.json' out_p.json && '$bin' simulate out_p.json --trajectory out_p.json"
+check fifo-input "" "$bin" simulate fifo_in.json
+check dev-zero-sheet out_z "$bin" trials analyze plan_dir/plan.json /dev/zero --out out_z
+check duplicate-key "" "$bin" simulate duplicate_key.json
+check sweep-absorbed-step "" "$bin" sweep --sweep-modulus 1GPa:2GPa:1e-300Pa
+check sweep-overflow "" "$bin" sweep --sweep-modulus 1e300GPa:1e301GPa:1GPa
+check bench-inf "" "$bin" bench --seconds inf
+check threads-100000 out_e "$bin" evolve "$ex/quick.json" --out out_e --threads 100000 --quiet
+check thickness-flag-empty "" "$bin" simulate --thickness ""
+check name-control-char out_t "$bin" trials plan "$(printf 'x\001y.json')" --out out_t
 printf '\n'
 for c in refused silent crash hang failed partial; do printf '%s: %s  ' "$c" "${counts[$c]:-0}"; done
 printf '\n'

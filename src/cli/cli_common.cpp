@@ -32,28 +32,84 @@ std::shared_ptr<const MaterialDatabase> load_database(const DatabaseFlags& f) {
   return std::make_shared<const MaterialDatabase>(read_material_database(f.materials_file, f.printer_file));
 }
 
+namespace {
+
+// Each design flag: what it sets, and the design-file field its value is checked as, so that an error
+// caused by a flag names the flag (not a field of a file the user did not write).
+struct DesignFlag {
+  const std::optional<std::string> DesignFlags::*value;
+  const char* flag;
+  const char* field;
+  void (*apply)(FinDesign&, const std::string&);
+};
+
+const DesignFlag kDesignFlags[] = {
+    {&DesignFlags::modulus, "--modulus", "fin.youngs_modulus_gpa",
+     [](FinDesign& d, const std::string& v) {
+       d.fin.material.youngs_modulus_pa = parse_quantity(v, Dimension::kPressure, "--modulus");
+     }},
+    {&DesignFlags::length, "--length", "fin.length_cm",
+     [](FinDesign& d, const std::string& v) {
+       d.fin.length_m = parse_quantity(v, Dimension::kLength, "--length");
+     }},
+    {&DesignFlags::height, "--height", "fin.height_cm",
+     [](FinDesign& d, const std::string& v) {
+       d.fin.height_m = parse_quantity(v, Dimension::kLength, "--height");
+     }},
+    {&DesignFlags::thickness, "--thickness", "fin.thickness_mm",
+     [](FinDesign& d, const std::string& v) {
+       d.fin.thickness_m = parse_quantity(v, Dimension::kLength, "--thickness");
+     }},
+    {&DesignFlags::segments, "--segments", "fin.segments",
+     [](FinDesign& d, const std::string& v) { d.fin.segments = parse_integer(v, "--segments"); }},
+    {&DesignFlags::frequency, "--frequency", "gait.frequency_hz",
+     [](FinDesign& d, const std::string& v) {
+       d.gait.frequency_hz = parse_quantity(v, Dimension::kFrequency, "--frequency");
+     }},
+    {&DesignFlags::amplitude, "--amplitude", "gait.amplitude_deg",
+     [](FinDesign& d, const std::string& v) {
+       d.gait.amplitude_rad = parse_quantity(v, Dimension::kAngle, "--amplitude");
+     }},
+    {&DesignFlags::bias, "--bias", "gait.bias_deg",
+     [](FinDesign& d, const std::string& v) {
+       d.gait.bias_rad = parse_quantity(v, Dimension::kAngle, "--bias");
+     }},
+    {&DesignFlags::duration, "--duration", "simulation.duration_s",
+     [](FinDesign& d, const std::string& v) {
+       d.simulation.duration_s = parse_quantity(v, Dimension::kTime, "--duration");
+     }},
+    {&DesignFlags::dt, "--dt", "simulation.time_step_ms",
+     [](FinDesign& d, const std::string& v) {
+       d.simulation.time_step_s = parse_quantity(v, Dimension::kTime, "--dt");
+     }},
+    {&DesignFlags::hydro, "--hydro", "simulation.hydro_forces",
+     [](FinDesign& d, const std::string& v) {
+       d.simulation.hydro_distribution = parse_hydro_distribution(v, "--hydro");
+     }},
+};
+
+}  // namespace
+
 FinDesign resolve_design(const std::string& file, const DesignFlags& f, const MaterialDatabase& db) {
-  FinDesign d = file.empty() ? FinDesign{} : read_design_file(file, &db);
-  if (!f.modulus.empty())
-    d.fin.material.youngs_modulus_pa = parse_quantity(f.modulus, Dimension::kPressure, "--modulus");
-  if (!f.length.empty()) d.fin.length_m = parse_quantity(f.length, Dimension::kLength, "--length");
-  if (!f.height.empty()) d.fin.height_m = parse_quantity(f.height, Dimension::kLength, "--height");
-  if (!f.thickness.empty())
-    d.fin.thickness_m = parse_quantity(f.thickness, Dimension::kLength, "--thickness");
-  if (!f.segments.empty()) d.fin.segments = parse_integer(f.segments, "--segments");
-  if (!f.frequency.empty())
-    d.gait.frequency_hz = parse_quantity(f.frequency, Dimension::kFrequency, "--frequency");
-  if (!f.amplitude.empty())
-    d.gait.amplitude_rad = parse_quantity(f.amplitude, Dimension::kAngle, "--amplitude");
-  if (!f.bias.empty()) d.gait.bias_rad = parse_quantity(f.bias, Dimension::kAngle, "--bias");
-  if (!f.duration.empty())
-    d.simulation.duration_s = parse_quantity(f.duration, Dimension::kTime, "--duration");
-  if (!f.dt.empty()) d.simulation.time_step_s = parse_quantity(f.dt, Dimension::kTime, "--dt");
-  if (!f.hydro.empty()) d.simulation.hydro_distribution = parse_hydro_distribution(f.hydro, "--hydro");
+  FinDesign d = file.empty() ? FinDesign{} : read_design_file(file, &db);  // the file's own errors name it
+  std::string given;
+  for (const DesignFlag& flag : kDesignFlags)
+    if (const auto& value = f.*flag.value) {
+      flag.apply(d, *value);
+      given += std::string(given.empty() ? "" : ", ") + flag.flag;
+    }
   try {
     validate(d);
   } catch (const InputError& e) {
-    throw InputError((file.empty() ? std::string("design") : file) + ": " + e.what());
+    // Out of range because of a flag: name the flag, as the user typed it.
+    const std::string what = e.what();
+    for (const DesignFlag& flag : kDesignFlags)
+      if (f.*flag.value && what.rfind(std::string(flag.field) + ":", 0) == 0)
+        throw InputError(flag.flag + what.substr(std::string(flag.field).size()));
+    if (what.rfind("simulation:", 0) == 0 && (f.duration || f.dt))
+      throw InputError("--duration, --dt" + what.substr(10));
+    throw InputError((file.empty() ? std::string("design") : file) + ": " + what +
+                     (given.empty() ? "" : " (with " + given + ")"));
   }
   return d;
 }

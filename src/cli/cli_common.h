@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "materials/material_database.h"
@@ -11,9 +12,10 @@
 
 namespace finforge::cli {
 
-// Flags that override a design file's values. Empty string: not given.
+// Flags that override a design file's values. Not given: nullopt (given empty, it is an error).
 struct DesignFlags {
-  std::string modulus, length, height, thickness, segments, frequency, amplitude, bias, duration, dt, hydro;
+  std::optional<std::string> modulus, length, height, thickness, segments, frequency, amplitude, bias,
+      duration, dt, hydro;
 };
 
 void add_design_flags(CLI::App& command, DesignFlags& flags);

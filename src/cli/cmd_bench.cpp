@@ -52,6 +52,8 @@ int run_optimizer_bench(const BenchArgs& args) {
 }
 
 int run_bench(const BenchArgs& args) {
+  if (!(args.seconds > 0 && args.seconds <= 600))  // inf or nan would measure forever
+    throw InputError("--seconds: " + std::to_string(args.seconds) + " is out of range (expected 0 .. 600 s)");
   if (args.optimizers) return run_optimizer_bench(args);
   const FinDesign defaults =
       args.design.empty() ? FinDesign{} : read_design_file(args.design, load_database(args.database).get());

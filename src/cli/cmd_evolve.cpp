@@ -24,7 +24,7 @@ struct EvolveArgs {
   int threads = 0;
   int array_task = 0, array_tasks = 1;
   std::string seed;
-  bool resume = false, quiet = false;
+  bool resume = false, quiet = false, overwrite = false;
   DatabaseFlags database;
 };
 
@@ -74,6 +74,8 @@ int run_evolve(const EvolveArgs& a) {
   options.out_dir = a.out_dir;
   options.threads = resolve_thread_count(a.threads);
   options.resume = a.resume;
+  options.overwrite = a.overwrite;
+  if (a.resume && a.overwrite) throw InputError("--overwrite: given with --resume (expected one)");
   options.make_backend = cluster_backend();
   options.array_task = a.array_task;
   options.array_tasks = a.array_tasks;
@@ -118,6 +120,7 @@ void register_evolve(CLI::App& app, int& status) {
   c->add_option("--seed", a->seed, "experiment seed; each run's seed derives from it [default: the file's]");
   c->add_option("--threads", a->threads, "worker threads [default: all cores]");
   c->add_flag("--resume", a->resume, "carry on from DIR/checkpoint.json");
+  c->add_flag("--overwrite", a->overwrite, "start again in a folder that holds an earlier evolution");
   add_database_flags(*c, a->database);
   c->add_flag("--quiet", a->quiet, "no progress on stderr");
   c->add_option("--array-task", a->array_task,

@@ -44,6 +44,7 @@ int run_export(const ExportArgs& a) {
   const std::string out =
       !a.out.empty() ? a.out : std::filesystem::path(a.design_files.front()).stem().string() + "." + a.format;
   check_output_path(out, "--out");
+  refuse_same_file(out, a.design_files, "--out");
   const ExportSummary summary = a.format == "stl" ? export_stl(designs.front(), options, db, out, a.ascii)
                                                   : export_3mf(designs, options, db, out);
   for (const auto& w : summary.warnings) std::cerr << "warning: " << w << '\n';

@@ -12,7 +12,7 @@ namespace {
 
 struct RunArgs {
   std::string pipeline_file, out_dir = "finforge_run";
-  bool resume = false, quiet = false;
+  bool resume = false, quiet = false, overwrite = false;
   DatabaseFlags database;
 };
 
@@ -26,6 +26,8 @@ int run_run(const RunArgs& a) {
   PipelineOptions options;
   options.out_dir = a.out_dir;
   options.resume = a.resume;
+  options.overwrite = a.overwrite;
+  if (a.resume && a.overwrite) throw finforge::InputError("--overwrite: given with --resume (expected one)");
   options.make_backend = cluster_backend();
   options.on_progress = [](const std::string& line) { std::cerr << line << std::endl; };
   if (!a.quiet) options.on_evolution_progress = [](const std::string& line) { std::cerr << line << '\n'; };
@@ -52,6 +54,7 @@ void register_run(CLI::App& app, int& status) {
   c->add_option("--out", a->out_dir, "output folder [default: finforge_run]");
   c->add_flag("--resume", a->resume, "start again at the first stage not done (after a failure or a kill)");
   c->add_flag("--quiet", a->quiet, "no per-generation progress");
+  c->add_flag("--overwrite", a->overwrite, "start again in a folder that holds an earlier run");
   add_database_flags(*c, a->database);
   c->footer(
       "Exit status: 0 done, 2 bad input (the failing stage is named; earlier outputs are kept), 1 other.");

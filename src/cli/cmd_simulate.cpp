@@ -33,6 +33,7 @@ int run_simulate(const SimulateArgs& args) {
   SimulationOptions options;
   if (!args.trajectory_file.empty()) {
     check_output_path(args.trajectory_file, "--trajectory");
+    refuse_same_file(args.trajectory_file, {args.design_file}, "--trajectory");
     writer = std::make_unique<CsvTrajectoryWriter>(design.fin.segments);
     options.observer = writer.get();
     options.sample_interval_s = 0.0;  // every step

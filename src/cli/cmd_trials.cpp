@@ -11,6 +11,7 @@
 #include "cli/cli_common.h"
 #include "cli/commands.h"
 #include "core/json_reader.h"
+#include "core/output_lock.h"
 #include "core/units.h"
 #include "sim/design_io.h"
 #include "trials/next_fins.h"
@@ -52,6 +53,7 @@ int run_plan(const TrialsArgs& a) {
   def.threads = a.threads;
   def.blind = !a.open;
   const TrialPlan plan = make_trial_plan(a.design_files, def, *load_database(a.database));
+  const OutputFolderLock lock(a.out, "--out");
   write_trial_plan(plan, a.out);
   for (const auto& w : plan.warnings) std::cerr << "warning: " << w << '\n';
   std::cout << std::left << (def.blind ? "code " : "") << std::setw(24) << "fin" << std::setw(14)
@@ -116,13 +118,7 @@ void print_uncertainty(const Calibration& c) {
 int run_analyze(const TrialsArgs& a) {
   const std::shared_ptr<const MaterialDatabase> db = load_database(a.database);
   const TrialPlan plan = plan_from_json(read_json_file(a.plan_file), a.plan_file, db.get());
-  const std::string text = [&] {
-    std::ifstream in(a.sheet_file, std::ios::binary);
-    if (!in) throw InputError(a.sheet_file + ": cannot be read (expected the filled plan.csv)");
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-  }();
+  const std::string text = read_regular_file(a.sheet_file, "sheet", kMaxSheetBytes);
   const std::vector<MeasuredTrial> trials = read_filled_sheet(text, a.sheet_file, plan);
   AnalysisOptions options;
   options.calibrate = !a.no_calibration;
@@ -137,6 +133,7 @@ int run_analyze(const TrialsArgs& a) {
   const std::string out = a.analysis_out.empty()
                               ? (std::filesystem::path(a.plan_file).parent_path() / "analysis").string()
                               : a.analysis_out;
+  const OutputFolderLock lock(out, "--out");
   write_trial_analysis(analysis, out);
   if (!analysis.missing_trials.empty()) {
     std::cerr << "warning: " << analysis.missing_trials.size() << " planned trials not filled in:";
@@ -219,6 +216,8 @@ int run_next(const TrialsArgs& a) {
   def.assumed_sd_m_s = o.trial_sd_cm_s / 100.0;
   def.threads = a.threads;
   def.blind = !a.open;
+  validate(def);  // before anything is written: a refusal leaves nothing behind
+  const OutputFolderLock lock(a.out, "--out");
   write_next_fins(choice, def, db, a.out);
   std::cout << choice.candidates.size() << " candidates; " << choice.criterion << ":\n";
   for (std::size_t i = 0; i < choice.picks.size(); ++i) {
@@ -296,7 +295,7 @@ int run_lab(const TrialsArgs& a) {
               << 100.0 * coverage[arm].first / std::max(1, coverage[arm].second) << " %)\n";
   }
   if (a.out != "trials") {
-    std::filesystem::create_directories(a.out);
+    const OutputFolderLock lock(a.out, "--out");
     write_file_atomically((std::filesystem::path(a.out) / "lab.json").string(), all.dump(2) + "\n");
     write_design_file((std::filesystem::path(a.out) / "calibrated.json").string(), *first_model);
     std::cout << "wrote " << a.out << "/lab.json and " << a.out

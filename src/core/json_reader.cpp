@@ -6,8 +6,13 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <optional>
+#include <set>
 #include <sstream>
 #include <system_error>
+#include <vector>
+
+#include "core/files.h"
 
 namespace finforge {
 
@@ -92,15 +97,28 @@ void JsonObjectReader::reject_unknown_keys() const {
   }
 }
 
-// Nesting is checked while parsing (nlohmann's parser is iterative), before any recursive code (dump,
-// comparison, destruction) sees the document.
-class DepthLimitedSax : public nlohmann::detail::json_sax_dom_parser<nlohmann::json> {
+// Nesting and duplicate keys are checked while parsing (nlohmann's parser is iterative), before any
+// recursive code (dump, comparison, destruction) sees the document. A repeated key would otherwise be
+// read as its last value without a word.
+class CheckingSax : public nlohmann::detail::json_sax_dom_parser<nlohmann::json> {
  public:
-  explicit DepthLimitedSax(nlohmann::json& root) : json_sax_dom_parser(root, true) {}
-  bool start_object(std::size_t n) { return deeper() && json_sax_dom_parser::start_object(n); }
+  explicit CheckingSax(nlohmann::json& root) : json_sax_dom_parser(root, true) {}
+  bool start_object(std::size_t n) {
+    if (!deeper()) return false;
+    keys_.emplace_back();
+    return json_sax_dom_parser::start_object(n);
+  }
   bool start_array(std::size_t n) { return deeper() && json_sax_dom_parser::start_array(n); }
+  bool key(string_t& k) {
+    if (!keys_.back().insert(k).second) {
+      duplicate = k;
+      return false;
+    }
+    return json_sax_dom_parser::key(k);
+  }
   bool end_object() {
     --depth_;
+    keys_.pop_back();
     return json_sax_dom_parser::end_object();
   }
   bool end_array() {
@@ -108,6 +126,7 @@ class DepthLimitedSax : public nlohmann::detail::json_sax_dom_parser<nlohmann::j
     return json_sax_dom_parser::end_array();
   }
   bool too_deep = false;
+  std::optional<std::string> duplicate;
 
  private:
   bool deeper() {
@@ -116,6 +135,7 @@ class DepthLimitedSax : public nlohmann::detail::json_sax_dom_parser<nlohmann::j
     return false;
   }
   std::size_t depth_ = 0;
+  std::vector<std::set<std::string>> keys_;
 };
 
 nlohmann::json parse_json_text(const std::string& text, const std::string& source) {
@@ -124,12 +144,15 @@ nlohmann::json parse_json_text(const std::string& text, const std::string& sourc
                      " bytes (expected a JSON file of at most " + std::to_string(kMaxJsonBytes >> 20) +
                      " MiB)");
   nlohmann::json root;
-  DepthLimitedSax sax(root);
+  CheckingSax sax(root);
   try {
     const bool ok = nlohmann::json::sax_parse(text, &sax);
     if (sax.too_deep)
       throw InputError(source + ": nested deeper than " + std::to_string(kMaxJsonDepth) +
                        " levels (expected a finforge file: a few levels)");
+    if (sax.duplicate)
+      throw InputError(source + ": the key \"" + clip_for_message(*sax.duplicate) +
+                       "\" appears twice in one object (expected each key once)");
     if (!ok) throw InputError(source + ": malformed JSON (expected valid JSON)");
   } catch (const nlohmann::json::parse_error& e) {
     throw InputError(source + ": malformed JSON at byte " + std::to_string(e.byte) +
@@ -142,58 +165,7 @@ nlohmann::json parse_json_text(const std::string& text, const std::string& sourc
 }
 
 nlohmann::json read_json_file(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    throw InputError(path + ": is a folder (expected a JSON file)");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot be read (expected an existing JSON file)");
-  std::string text;
-  char buffer[1 << 16];
-  while (in.read(buffer, sizeof buffer) || in.gcount() > 0) {
-    text.append(buffer, static_cast<std::size_t>(in.gcount()));
-    if (text.size() > kMaxJsonBytes) break;  // a device or huge file: stop reading, parse_json_text refuses
-  }
-  return parse_json_text(text, path);
-}
-
-void check_output_path(const std::string& path, const std::string& field) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  const fs::file_status st = fs::symlink_status(path, ec);
-  if (!ec && fs::exists(st) && !fs::is_regular_file(st))
-    throw InputError(field + ": '" + path + "' exists and is not a regular file (expected a file path)");
-  const fs::path parent = fs::path(path).parent_path();
-  if (!parent.empty() && !fs::is_directory(parent, ec))
-    throw InputError(field + ": '" + path +
-                     "' is in no existing folder (expected a path in a folder that exists)");
-}
-
-void write_file_atomically(const std::string& path, const std::string& text) {
-  namespace fs = std::filesystem;
-  // Never replace a device, fifo or folder by a regular file (as root, /dev/null would be replaced).
-  check_output_path(path, "output");
-  const fs::path target(path);
-  const fs::path temp = target.parent_path() /
-                        (target.filename().string() + ".tmp" + std::to_string(static_cast<long>(::getpid())));
-  {
-    std::ofstream out(temp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error(path + ": cannot write (" + temp.string() + " could not be created)");
-    out << text;
-    out.flush();
-    if (!out) {
-      out.close();
-      std::error_code ignored;
-      fs::remove(temp, ignored);
-      throw std::runtime_error(path + ": write failed");
-    }
-  }
-  std::error_code ec;
-  fs::rename(temp, target, ec);
-  if (ec) {
-    std::error_code ignored;
-    fs::remove(temp, ignored);
-    throw std::runtime_error(path + ": cannot rename into place (" + ec.message() + ")");
-  }
+  return parse_json_text(read_regular_file(path, "", kMaxJsonBytes), path);
 }
 
 }  // namespace finforge

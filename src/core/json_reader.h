@@ -7,6 +7,7 @@
 #include <string>
 
 #include "core/error.h"
+#include "core/files.h"  // what every reader of finforge files also writes with
 
 namespace finforge {
 
@@ -44,15 +45,7 @@ constexpr std::size_t kMaxJsonBytes = std::size_t{64} << 20;
 // Parses JSON text; a syntax error becomes an InputError naming `source` and the byte offset, and so does
 // a document over the limits above.
 nlohmann::json parse_json_text(const std::string& text, const std::string& source);
+// A regular file of at most kMaxJsonBytes (core/files.h: read_regular_file).
 nlohmann::json read_json_file(const std::string& path);
-
-// An InputError naming `field` when `path` exists and is not a regular file (a device, fifo or folder), or
-// its folder does not exist.
-void check_output_path(const std::string& path, const std::string& field);
-
-// Writes `text` to `path` through a temporary file in the same folder and a rename, so that a reader
-// never sees a half-written file. Refuses (InputError) a path that is not a regular file; throws
-// std::runtime_error when the write fails.
-void write_file_atomically(const std::string& path, const std::string& text);
 
 }  // namespace finforge

@@ -9,6 +9,7 @@
 #include <filesystem>
 
 #include "core/error.h"
+#include "core/files.h"
 
 namespace finforge {
 
@@ -17,6 +18,13 @@ OutputFolderLock::OutputFolderLock(const std::string& dir, const std::string& fi
   std::error_code ec;
   if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
     throw InputError(field + ": '" + dir + "' exists and is not a folder (expected an output folder)");
+  // Ownership: finforge writes only into a folder it created, an empty one, or one it wrote before (its
+  // lock file marks it), so that no file of the user's is ever overwritten or deleted by a run.
+  if (fs::is_directory(dir, ec) && !fs::is_empty(dir, ec) &&
+      !fs::exists(fs::path(dir) / ".finforge.lock", ec))
+    throw InputError(field + ": '" + clip_for_message(dir) +
+                     "' holds files finforge did not write (expected a new or empty folder, or one of "
+                     "finforge's own)");
   fs::create_directories(dir, ec);
   if (ec) throw InputError(field + ": '" + dir + "' cannot be created (" + ec.message() + ")");
   const std::string path = (fs::path(dir) / ".finforge.lock").string();

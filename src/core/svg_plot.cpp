@@ -30,6 +30,8 @@ std::string xml_escape(const std::string& text) {
       out += "&amp;";
     else if (c == '"')
       out += "&quot;";
+    else if (static_cast<unsigned char>(c) < 0x20 && c != '\t' && c != '\n' && c != '\r')
+      out += "\xEF\xBF\xBD";  // U+FFFD: a control character would make the page ill-formed XML
     else
       out += c;
   }

@@ -1,18 +1,33 @@
 #include "core/thread_pool.h"
 
 #include <algorithm>
+#include <string>
+#include <system_error>
 #include <utility>
+
+#include "core/error.h"
 
 namespace finforge {
 
 int resolve_thread_count(int requested) {
+  if (requested > kMaxThreads)
+    throw InputError("threads: " + std::to_string(requested) + " is out of range (expected 0 .. " +
+                     std::to_string(kMaxThreads) + "; 0 is every core)");
   return requested > 0 ? requested : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 }
 
 ThreadPool::ThreadPool(int threads) {
   if (threads <= 1) return;
   workers_.reserve(threads);
-  for (int i = 0; i < threads; ++i) workers_.emplace_back([this] { worker_loop(); });
+  // When the system refuses a thread, the pool works with those it has: results never depend on their
+  // number, and a half-built pool must not be left for std::terminate.
+  for (int i = 0; i < threads; ++i) {
+    try {
+      workers_.emplace_back([this] { worker_loop(); });
+    } catch (const std::system_error&) {
+      break;
+    }
+  }
 }
 
 ThreadPool::~ThreadPool() {

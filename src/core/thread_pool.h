@@ -16,6 +16,8 @@
 namespace finforge {
 
 // The one place a requested thread count of 0 ("every core") is resolved; at least 1.
+// The most threads a command may ask for: far past any machine's cores, short of exhausting the system.
+constexpr int kMaxThreads = 1024;
 int resolve_thread_count(int requested);
 
 class ThreadPool {

@@ -22,6 +22,9 @@ namespace {
 
 namespace fs = std::filesystem;
 constexpr const char* kCheckpointFormat = "finforge-evolution-checkpoint-1";
+// No robotic fish swims 100 m/s, and no objective (a power in W, a torque in N m) reaches 1e6: a
+// checkpoint with such a value was not written by a run.
+constexpr double kMaxFitness = 1e4;
 
 // The replicate runs: their algorithms (owned here) and the lock-step views of them.
 struct Runs {
@@ -98,11 +101,44 @@ Runs make_runs(const ExperimentDef& e, int task, int tasks) {
   return runs;
 }
 
+// What no run of this experiment could have written: a generation past its last, populations of another
+// generation, more evaluations than its generations hold, or fitnesses no fish swims.
+void check_checkpoint_counts(const nlohmann::json& cp, const ExperimentDef& e, const Runs& runs,
+                             const std::string& source) {
+  const auto corrupt = [&](const std::string& what) {
+    return InputError(source + ": " + what +
+                      " (no run of this experiment writes that: delete it to start again)");
+  };
+  const long generation = cp.at("generation").get<long>();
+  const int total = runs.algorithms.front()->total_generations();
+  if (generation > total)
+    throw corrupt("generation " + std::to_string(generation) + " of " + std::to_string(total));
+  for (const auto& run : cp.at("runs")) {
+    const auto& pop = run.at("population");
+    if (pop.at("generation").get<long>() != generation)
+      throw corrupt("a run's population is of another generation");
+    for (const auto& m : pop.at("members")) {
+      const double f = m.at("fitness").get<double>();
+      if (m.at("valid").get<bool>() && !(std::isfinite(f) && std::abs(f) <= kMaxFitness))
+        throw corrupt("a fitness of " + std::to_string(f));
+      for (const auto& o : m.value("objectives", nlohmann::json::array()))
+        if (!(std::isfinite(o.get<double>()) && std::abs(o.get<double>()) <= kMaxFitness))
+          throw corrupt("an objective of " + std::to_string(o.get<double>()));
+    }
+  }
+  // No more than the whole experiment plans (CMA-ES restarts double the population each time).
+  const long most = planned_evaluations(e) << std::min(e.restarts, 20);
+  if (cp.at("evaluations").get<long>() > most)
+    throw corrupt(std::to_string(cp.at("evaluations").get<long>()) + " evaluations (expected at most " +
+                  std::to_string(most) + ", all the experiment plans)");
+}
+
 // Restores every run from the checkpoint and cuts the history back to it. Returns the next generation.
 int resume_from(const fs::path& checkpoint_path, const fs::path& history_path, const ExperimentDef& e,
                 Runs& runs, long& evaluations) {
   const nlohmann::json cp = read_json_file(checkpoint_path.string());
   validate_checkpoint(cp, e, checkpoint_path.string(), runs.ids.size());
+  check_checkpoint_counts(cp, e, runs, checkpoint_path.string());
   evaluations = cp.at("evaluations").get<long>();
   for (std::size_t r = 0; r < runs.ids.size(); ++r) {
     runs.algorithms[r]->engine().set_state(cp.at("runs")[r].at("engine").get<std::string>());
@@ -295,6 +331,33 @@ nlohmann::json genes_to_json(const ExperimentDef& e, const Genes& genes) {
   return j;
 }
 
+namespace {
+
+// A fresh start (the history's header, no checkpoint) or the checkpoint's state; the next generation.
+int start_or_resume(const ExperimentDef& e, const EvolutionOptions& options, const fs::path& dir, Runs& runs,
+                    ParetoLog* pareto, long& evaluations) {
+  const fs::path history_path = dir / "history.csv", checkpoint_path = dir / "checkpoint.json";
+  for (const fs::path& appended : {history_path, dir / "fronts.csv", dir / "hypervolume.csv"})
+    refuse_symlink(appended.string(), "--out");
+  if (!(options.resume && fs::exists(checkpoint_path))) {
+    write_file_atomically(history_path.string(), history_header(e));
+    if (pareto) pareto->start();
+    std::error_code ignored;
+    fs::remove(checkpoint_path, ignored);
+    return 0;
+  }
+  try {
+    const int next = resume_from(checkpoint_path, history_path, e, runs, evaluations);
+    if (pareto) pareto->resume(read_json_file(checkpoint_path.string()));
+    return next;
+  } catch (const nlohmann::json::exception&) {  // a field of the wrong type deep inside: one clean line
+    throw InputError(checkpoint_path.string() +
+                     ": a field has the wrong type (the checkpoint is corrupt: delete it to start again)");
+  }
+}
+
+}  // namespace
+
 EvolutionResult run_evolution(const ExperimentDef& e, const EvolutionOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   const auto elapsed_s = [&] {
@@ -303,9 +366,11 @@ EvolutionResult run_evolution(const ExperimentDef& e, const EvolutionOptions& op
   const OutputFolderLock lock(options.out_dir, "--out");
   const fs::path dir(options.out_dir);
   const fs::path history_path = dir / "history.csv", checkpoint_path = dir / "checkpoint.json";
-  if (!options.resume && (fs::exists(checkpoint_path) || fs::exists(dir / "results.json")))
+  if (!options.resume && !options.overwrite &&
+      (fs::exists(checkpoint_path) || fs::exists(dir / "results.json")))
     throw InputError("--out: '" + options.out_dir +
-                     "' holds an earlier evolution (expected a new folder, or --resume to carry it on)");
+                     "' holds an earlier evolution (expected a new folder, --resume to carry it on, or "
+                     "--overwrite to start again)");
   const FinProblem problem(e);
   const std::vector<GeneBounds> bounds = problem.bounds();
   BatchEvaluator evaluator = options.make_backend ? BatchEvaluator(problem, options.make_backend(e, problem))
@@ -324,21 +389,12 @@ EvolutionResult run_evolution(const ExperimentDef& e, const EvolutionOptions& op
           ? nlohmann::json{{"task", options.array_task}, {"tasks", options.array_tasks}, {"runs", runs.ids}}
           : nlohmann::json();
   const int total_generations = runs.algorithms.front()->total_generations();
-  int next_generation = 0;
   long evaluations = 0;
 
   const nlohmann::json experiment_json = experiment_to_json(e);
   std::unique_ptr<ParetoLog> pareto;
   if (multi_objective(e)) pareto = std::make_unique<ParetoLog>(e, dir);
-  if (options.resume && fs::exists(checkpoint_path)) {
-    next_generation = resume_from(checkpoint_path, history_path, e, runs, evaluations);
-    if (pareto) pareto->resume(read_json_file(checkpoint_path.string()));
-  } else {
-    write_file_atomically(history_path.string(), history_header(e));
-    if (pareto) pareto->start();
-    std::error_code ignored;
-    fs::remove(checkpoint_path, ignored);
-  }
+  const int next_generation = start_or_resume(e, options, dir, runs, pareto.get(), evaluations);
 
   std::ofstream history(history_path, std::ios::app | std::ios::binary);
   history << std::setprecision(17);

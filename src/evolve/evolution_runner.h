@@ -30,7 +30,8 @@ struct EvolutionProgress {
 struct EvolutionOptions {
   std::string out_dir;
   int threads = 1;
-  bool resume = false;  // carry on from DIR/checkpoint.json
+  bool resume = false;     // carry on from DIR/checkpoint.json
+  bool overwrite = false;  // start again in a folder that holds an earlier evolution (finforge's own)
   std::function<void(const EvolutionProgress&)> on_generation;
   // Test hook: returning true after a generation's checkpoint stops the run there, as a kill would.
   std::function<bool(int generation)> stop_after;

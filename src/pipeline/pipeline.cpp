@@ -16,8 +16,6 @@
 
 namespace finforge {
 
-extern const char* const kEmbeddedDefaultPipelineJson;
-
 namespace {
 
 namespace fs = std::filesystem;
@@ -32,7 +30,17 @@ std::string str(double v) {
 nlohmann::json read_state(const fs::path& dir) {
   const fs::path path = dir / "pipeline_state.json";
   if (!fs::exists(path)) return {{"completed", nlohmann::json::array()}};
-  return read_json_file(path.string());
+  nlohmann::json state = read_json_file(path.string());
+  const auto strings = [](const nlohmann::json& j) {
+    return j.is_array() && std::all_of(j.begin(), j.end(), [](const auto& x) { return x.is_string(); });
+  };
+  if (!state.is_object() || !strings(state.value("completed", nlohmann::json())) ||
+      !state.value("settings", nlohmann::json::object()).is_object() ||
+      !state.value("warnings", nlohmann::json::object()).is_object())
+    throw InputError(path.string() +
+                     ": not a finforge pipeline state (expected the file a run wrote; "
+                     "--overwrite starts the run again)");
+  return state;
 }
 
 bool stage_done(const nlohmann::json& state, const std::string& stage) {
@@ -72,13 +80,25 @@ std::string forget_changed_stages(nlohmann::json& state, const nlohmann::json& s
 
 // A stage that fails leaves none of its outputs behind (the earlier stages' stay): a reader never
 // mistakes half a stage for a result. The evolution keeps its checkpoint, which --resume carries on.
-void discard_partial_outputs(const fs::path& dir, const std::string& stage) {
-  std::error_code ignored;
-  if (stage == "match" || stage == "export" || stage == "trials") fs::remove_all(dir / stage, ignored);
-  if (stage == "report") {
-    fs::remove_all(dir / "report", ignored);
-    fs::remove(dir / "report.html", ignored);
-  }
+// Removes what a failed stage wrote: the files under its folder written since it started, and the folder
+// if that empties it. Anything older (a file of the user's put there) is kept: finforge deletes only its own.
+void discard_partial_outputs(const fs::path& dir, const std::string& stage, fs::file_time_type since) {
+  std::error_code ec;
+  const auto remove_if_new = [&](const fs::path& f) {
+    if (fs::is_regular_file(fs::symlink_status(f, ec)) && fs::last_write_time(f, ec) >= since)
+      fs::remove(f, ec);
+  };
+  const fs::path folder = dir / (stage == "report" ? "report" : stage);
+  if (stage == "report") remove_if_new(dir / "report.html");
+  if (stage == "evolve" || !fs::is_directory(fs::symlink_status(folder, ec))) return;  // evolve: resumable
+  std::vector<fs::path> files;
+  for (auto it = fs::recursive_directory_iterator(folder, ec);
+       !ec && it != fs::recursive_directory_iterator(); it.increment(ec))
+    files.push_back(it->path());
+  for (const auto& f : files) remove_if_new(f);
+  for (auto f = files.rbegin(); f != files.rend(); ++f)
+    if (fs::is_directory(fs::symlink_status(*f, ec)) && fs::is_empty(*f, ec)) fs::remove(*f, ec);
+  if (fs::is_empty(folder, ec)) fs::remove(folder, ec);
 }
 
 void mark_done(nlohmann::json& state, const std::string& stage, const std::vector<std::string>& warnings,
@@ -95,6 +115,7 @@ void stage_evolve(const PipelineDef& p, const PipelineOptions& o, const fs::path
   e.out_dir = (dir / "evolve").string();
   e.threads = resolve_thread_count(p.threads);
   e.resume = o.resume && fs::exists(dir / "evolve" / "checkpoint.json");
+  e.overwrite = o.overwrite;
   e.make_backend = o.make_backend;
   if (o.on_evolution_progress)
     e.on_generation = [&](const EvolutionProgress& g) {
@@ -289,139 +310,16 @@ const std::vector<std::string>& pipeline_stages() {
   return stages;
 }
 
-namespace {
-
-// "database": {"materials_file", "printer_file"} (relative to the pipeline file; either may be left out
-// for the embedded one); absent, the database the caller handed in.
-std::shared_ptr<const MaterialDatabase> read_database_key(JsonObjectReader& r, const std::string& base_dir,
-                                                          std::shared_ptr<const MaterialDatabase> fallback) {
-  const nlohmann::json* key = r.child("database");
-  if (key == nullptr) {
-    if (!fallback) throw std::logic_error("pipeline: no materials database was handed to the reader");
-    return fallback;
-  }
-  JsonObjectReader dr(*key, r.field("database"));
-  std::string materials, printer;
-  const auto relative = [&](std::string& path) {
-    if (!path.empty() && !fs::path(path).is_absolute()) path = (fs::path(base_dir) / path).string();
-  };
-  dr.string("materials_file", materials);
-  dr.string("printer_file", printer);
-  dr.reject_unknown_keys();
-  relative(materials);
-  relative(printer);
-  return std::make_shared<const MaterialDatabase>(read_material_database(materials, printer));
-}
-
-// Every stage's settings, checked before the first stage runs: a bad tab or replicate count must not
-// cost an evolution first.
-void validate_stage_settings(const PipelineDef& p, const std::string& source) {
-  const MaterialDatabase& db = *p.database;
-  const TabDef& tab = p.export_options.tab;
-  if (tab.enabled) {
-    if (!(tab.length_m > 0) || !std::isfinite(tab.length_m))
-      throw InputError(source + ": export.tab_length_mm: " + str(tab.length_m * 1e3) + " (expected > 0)");
-    if (!(tab.thickness_m > 0) || !(tab.thickness_m <= db.printer().tray_z_m))
-      throw InputError(source + ": export.tab_thickness_mm: " + str(tab.thickness_m * 1e3) +
-                       " (expected 0 .. " + str(db.printer().tray_z_m * 1e3) + " mm, the printer's height)");
-    if (!tab.material_code.empty()) db.at(tab.material_code, source + ": export.tab_material");
-  }
-  try {
-    validate(p.trials);
-  } catch (const InputError& e) {
-    throw InputError(source + ": trials: " + e.what());
-  }
-}
-
-}  // namespace
-
-PipelineDef pipeline_from_json(const nlohmann::json& doc, const std::string& source,
-                               std::shared_ptr<const MaterialDatabase> database,
-                               const std::string& base_dir) {
-  PipelineDef p;
-  p.source = doc;
-  p.match.robust = true;
-  JsonObjectReader r(doc, source);
-  r.string("description", p.description);
-  p.database = read_database_key(r, base_dir, std::move(database));
-  const nlohmann::json* experiment = r.child("experiment");
-  std::string experiment_file;
-  r.string("experiment_file", experiment_file);
-  if ((experiment == nullptr) == experiment_file.empty())
-    throw InputError(r.field("experiment") + ": give exactly one of experiment and experiment_file");
-  if (experiment != nullptr) {
-    p.experiment = experiment_from_json(*experiment, source + ": experiment", p.database, base_dir);
-  } else {
-    const fs::path f = fs::path(experiment_file).is_absolute() ? fs::path(experiment_file)
-                                                               : fs::path(base_dir) / experiment_file;
-    p.experiment = read_experiment_file(f.string(), p.database);
-  }
-  if (const nlohmann::json* m = r.child("match")) {
-    JsonObjectReader mr(*m, r.field("match"));
-    mr.boolean("robust", p.match.robust);
-    mr.integer("samples", p.match.samples);
-    long long seed = 1;
-    if (mr.integer("seed", seed)) p.match.seed = static_cast<std::uint64_t>(std::max(0LL, seed));
-    mr.integer("top", p.match_top);
-    mr.reject_unknown_keys();
-    if (p.match_top < 1)
-      throw InputError(mr.field("top") + ": " + std::to_string(p.match_top) + " (expected >= 1)");
-    if (p.match.samples < 0 || p.match.samples > 1000)
-      throw InputError(mr.field("samples") + ": " + std::to_string(p.match.samples) +
-                       " (expected 0 .. 1000)");
-  }
-  if (const nlohmann::json* e = r.child("export")) {
-    JsonObjectReader er(*e, r.field("export"));
-    er.boolean("tab", p.export_options.tab.enabled);
-    er.number("tab_length_mm", p.export_options.tab.length_m, 1e-3);
-    er.number("tab_thickness_mm", p.export_options.tab.thickness_m, 1e-3);
-    er.string("tab_material", p.export_options.tab.material_code);
-    if (er.string("holes", p.holes) && !p.holes.empty())
-      parse_holes(p.holes, er.field("holes"), p.export_options.tab);
-    er.reject_unknown_keys();
-  }
-  if (const nlohmann::json* t = r.child("trials")) {
-    JsonObjectReader tr(*t, r.field("trials"));
-    tr.integer("replicates", p.trials.replicates);
-    long long seed = 1;
-    if (tr.integer("seed", seed)) p.trials.seed = static_cast<std::uint64_t>(std::max(0LL, seed));
-    tr.number("distance_m", p.trials.distance_m);
-    tr.number("settle_s", p.trials.settle_s);
-    tr.number("assumed_sd_cm_s", p.trials.assumed_sd_m_s, 0.01);
-    tr.number("reference_modulus_gpa", p.reference_modulus_pa, 1e9);
-    tr.number("reference_thickness_mm", p.reference_thickness_m, 1e-3);
-    tr.reject_unknown_keys();
-    if (!(p.reference_modulus_pa > 0)) throw InputError(tr.field("reference_modulus_gpa") + ": not positive");
-    if (!(p.reference_thickness_m > 0))
-      throw InputError(tr.field("reference_thickness_mm") + ": not positive");
-  }
-  r.integer("threads", p.threads);
-  r.reject_unknown_keys();
-  if (p.threads < 0)
-    throw InputError(r.field("threads") + ": " + std::to_string(p.threads) + " (expected >= 0)");
-  validate_stage_settings(p, source);
-  return p;
-}
-
-PipelineDef read_pipeline_file(const std::string& path, std::shared_ptr<const MaterialDatabase> database) {
-  return pipeline_from_json(read_json_file(path), path, std::move(database),
-                            fs::path(path).parent_path().string());
-}
-
-PipelineDef default_pipeline(std::shared_ptr<const MaterialDatabase> database) {
-  return pipeline_from_json(parse_json_text(kEmbeddedDefaultPipelineJson, "pipeline_default.json (embedded)"),
-                            "pipeline_default.json (embedded)", std::move(database));
-}
-
 PipelineResult run_pipeline(const PipelineDef& p, const PipelineOptions& o) {
   const OutputFolderLock lock(o.out_dir, "--out");
   const fs::path dir(o.out_dir);
   nlohmann::json state = o.resume ? read_state(dir) : nlohmann::json{{"completed", nlohmann::json::array()}};
   const nlohmann::json settings = stage_settings(p);
   if (!o.resume) {
-    if (fs::exists(dir / "pipeline_state.json") && !read_state(dir)["completed"].empty())
-      throw InputError("--out: " + dir.string() +
-                       " holds an earlier run (expected a new folder, or --resume)");
+    if (!o.overwrite && fs::exists(dir / "pipeline_state.json") && !read_state(dir)["completed"].empty())
+      throw InputError(
+          "--out: " + dir.string() +
+          " holds an earlier run (expected a new folder, --resume, or --overwrite to start again)");
   } else if (const std::string first = forget_changed_stages(state, settings); !first.empty()) {
     if (o.on_progress)
       o.on_progress("the pipeline changed since the last run: re-running from stage " + first);
@@ -444,6 +342,8 @@ PipelineResult run_pipeline(const PipelineDef& p, const PipelineOptions& o) {
     }
     if (o.on_progress) o.on_progress(tag + " ...");
     const auto start = std::chrono::steady_clock::now();
+    // Less 50 ms: the kernel stamps files from a coarse clock, up to a tick behind this one.
+    const fs::file_time_type stage_start = fs::file_time_type::clock::now() - std::chrono::milliseconds(50);
     std::vector<std::string> warnings;
     try {
       if (stage == "evolve") stage_evolve(p, o, dir);
@@ -453,10 +353,16 @@ PipelineResult run_pipeline(const PipelineDef& p, const PipelineOptions& o) {
       if (stage == "report")
         result.report_path = write_pipeline_report(p, dir.string(), state, resolve_thread_count(p.threads));
     } catch (const InputError& e) {
-      discard_partial_outputs(dir, stage);
+      discard_partial_outputs(dir, stage, stage_start);
       throw InputError("stage " + stage + ": " + e.what() + " (fix it and run again with --resume)");
+    } catch (const nlohmann::json::exception&) {  // a file an earlier stage wrote, edited or corrupt
+      discard_partial_outputs(dir, stage, stage_start);
+      throw InputError(
+          "stage " + stage +
+          ": a file an earlier stage wrote has a field of the wrong type (expected finforge's own "
+          "file; --overwrite starts the run again)");
     } catch (const std::exception& e) {
-      discard_partial_outputs(dir, stage);
+      discard_partial_outputs(dir, stage, stage_start);
       throw std::runtime_error("stage " + stage + ": " + e.what() + " (run again with --resume)");
     }
     mark_done(state, stage, warnings, dir);

@@ -89,10 +89,20 @@ std::string matches_table(const nlohmann::json& matches) {
   return o.str();
 }
 
+// A name finforge itself writes: letters, digits, '_', '-', '.' and folders, never a scheme ("javascript:")
+// or anything a browser could read as one. Other files in the folder are not linked.
+bool finforge_name(const std::string& relative) {
+  return !relative.empty() && std::isalnum(static_cast<unsigned char>(relative[0])) &&
+         std::all_of(relative.begin(), relative.end(), [](char c) {
+           return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.' || c == '/';
+         });
+}
+
 std::string file_links(const fs::path& dir) {
   std::vector<std::string> files;
   for (const auto& e : fs::recursive_directory_iterator(dir))
-    if (e.is_regular_file() && e.path().filename().string()[0] != '.')
+    if (e.is_regular_file() && e.path().filename().string()[0] != '.' &&
+        finforge_name(fs::relative(e.path(), dir).generic_string()))
       files.push_back(fs::relative(e.path(), dir).generic_string());
   std::sort(files.begin(), files.end());
   std::ostringstream o;

@@ -7,6 +7,7 @@
 
 #include "core/error.h"
 #include "core/json_reader.h"
+#include "core/output_lock.h"
 #include "python/bindings.h"
 #include "python/json_convert.h"
 #include "sim/design_io.h"
@@ -40,6 +41,7 @@ std::vector<std::string> design_files(const py::object& designs, const std::stri
       files.push_back(to_path(d, "designs[" + name + "]"));
       continue;
     }
+    check_plain_name(name, "designs: a key");  // a name, never a path: "../../x" is refused
     const FinDesign design = to_design(d, "designs[" + name + "]", &db);
     fs::create_directories(fs::path(out) / "designs");
     files.push_back((fs::path(out) / "designs" / (name + ".json")).string());
@@ -52,6 +54,7 @@ py::dict plan(const py::object& designs, const py::object& out_object, const Tri
               const MaterialDatabase& db) {
   const std::string out = to_path(out_object, "out");
   validate(def);
+  const OutputFolderLock lock(out, "out");  // the CLI's rules: one writer, never a folder of the user's
   const std::vector<std::string> files = design_files(designs, out, db);
   TrialPlan p;
   without_gil([&] {
@@ -81,13 +84,11 @@ py::dict analyze(const py::object& plan_object, const py::object& sheet_object, 
                  const AnalysisOptions& options, const MaterialDatabase& db) {
   const std::string plan_file = to_path(plan_object, "plan"), sheet_file = to_path(sheet_object, "sheet");
   const TrialPlan p = plan_from_json(read_json_file(plan_file), plan_file, &db);
-  std::ifstream in(sheet_file, std::ios::binary);
-  if (!in) throw InputError(sheet_file + ": cannot be read (expected the filled plan.csv)");
-  std::ostringstream text;
-  text << in.rdbuf();
-  const std::vector<MeasuredTrial> trials = read_filled_sheet(text.str(), sheet_file, p);
+  const std::vector<MeasuredTrial> trials =
+      read_filled_sheet(read_regular_file(sheet_file, "sheet", kMaxSheetBytes), sheet_file, p);
   const std::string out = out_object.is_none() ? (fs::path(plan_file).parent_path() / "analysis").string()
                                                : to_path(out_object, "out");
+  const OutputFolderLock lock(out, "out");
   TrialAnalysis a;
   without_gil([&] {
     a = analyze_trials(p, trials, options);
@@ -128,6 +129,7 @@ void bind_next(py::module_& m) {
         def.assumed_sd_m_s = sd_cm_s / 100.0;
         def.threads = threads;
         validate(def);
+        const OutputFolderLock lock(dir, "out");
         without_gil([&] {
           write_next_fins(choose_next_fins(db, model, printable_candidates(db, model, o), o), def, db, dir);
         });

@@ -1,12 +1,30 @@
 #include "python/json_convert.h"
 
 #include "core/error.h"
+#include "core/json_reader.h"
 
 namespace py = pybind11;
 
 namespace finforge::python {
 
+namespace {
+
+nlohmann::json convert(const py::handle& o, const std::string& field, std::size_t depth);
+
+}  // namespace
+
 nlohmann::json to_json(const py::handle& o, const std::string& field) {
+  return convert(o, field, 0);
+}
+
+namespace {
+
+// `depth` bounds the recursion: a dict that contains itself, or one nested 100 000 deep, is refused at
+// the file readers' own depth limit instead of exhausting the C stack.
+nlohmann::json convert(const py::handle& o, const std::string& field, std::size_t depth) {
+  if (depth > kMaxJsonDepth)
+    throw InputError(field.substr(0, 80) + ": nested deeper than " + std::to_string(kMaxJsonDepth) +
+                     " levels, or contains itself (expected a design file's few levels)");
   if (o.is_none()) return nullptr;
   // bool before int: Python's bool is an int.
   if (py::isinstance<py::bool_>(o)) return o.cast<bool>();
@@ -28,14 +46,14 @@ nlohmann::json to_json(const py::handle& o, const std::string& field) {
         throw InputError(field + ": key " + py::repr(key).cast<std::string>() +
                          " is not a string (expected str keys)");
       const std::string k = key.cast<std::string>();
-      j[k] = to_json(value, field + "." + k);
+      j[k] = convert(value, field + "." + k, depth + 1);
     }
     return j;
   }
   if (py::isinstance<py::list>(o) || py::isinstance<py::tuple>(o)) {
     nlohmann::json j = nlohmann::json::array();
     std::size_t i = 0;
-    for (const auto& item : o) j.push_back(to_json(item, field + "[" + std::to_string(i++) + "]"));
+    for (const auto& item : o) j.push_back(convert(item, field + "[" + std::to_string(i++) + "]", depth + 1));
     return j;
   }
   // numpy scalars and the like: anything with __float__ is a number.
@@ -43,6 +61,8 @@ nlohmann::json to_json(const py::handle& o, const std::string& field) {
   throw InputError(field + ": a " + py::type::of(o).attr("__name__").cast<std::string>() +
                    " is not JSON (expected dict, list, str, number, bool or None)");
 }
+
+}  // namespace
 
 py::object from_json(const nlohmann::json& v) {
   switch (v.type()) {

@@ -1,5 +1,6 @@
 // finforge._core: the Python face of the same C++ libraries the command line calls. The package's
 // __init__.py re-exports it; every function's docstring gives its units and defaults.
+#include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
 #include "core/error.h"
@@ -19,6 +20,9 @@ PYBIND11_MODULE(_core, m) {
       PyErr_SetString(PyExc_ValueError, e.what());
     }
   });
+  // numpy's C API is set up here, once, under the import lock: set up lazily by the first array, two
+  // threads making their first arrays at once deadlocked on it.
+  py::array_t<double> warm_up(0);
   finforge::python::bind_sim(m);
   finforge::python::bind_evolve(m);
   finforge::python::bind_materials(m);

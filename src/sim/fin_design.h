@@ -66,13 +66,13 @@ struct GaitDef {
 // mass, inertia and areas follow from that ellipsoid, the coefficients are documented estimates, and the
 // trial analysis can calibrate the surge drag to measured speeds.
 struct BodyDef {
-  double length_m = 0.14;                       // m; > 0; the fin hinge is at the body's tail end
-  double mass_kg = 0.1466;                      // kg; > 0; = rho_water x ellipsoid volume (neutral)
-  double yaw_inertia_kg_m2 = 1.554e-4;          // kg m^2; > 0; ellipsoid m (a^2 + b^2) / 5
-  double wetted_area_m2 = 0.01617;              // m^2; > 0; ellipsoid surface (Thomsen's formula)
-  double lateral_area_m2 = 0.005498;            // m^2; > 0; side projection, pi a c
-  double surge_drag_coefficient = 0.30;         // C_D on wetted area; >= 0; calibrated (docs/physics-sources.md)
-  double sway_drag_coefficient = 1.0;           // on lateral area; >= 0; a bluff side at Re ~ 1e3-1e4
+  double length_m = 0.14;                // m; > 0; the fin hinge is at the body's tail end
+  double mass_kg = 0.1466;               // kg; > 0; = rho_water x ellipsoid volume (neutral)
+  double yaw_inertia_kg_m2 = 1.554e-4;   // kg m^2; > 0; ellipsoid m (a^2 + b^2) / 5
+  double wetted_area_m2 = 0.01617;       // m^2; > 0; ellipsoid surface (Thomsen's formula)
+  double lateral_area_m2 = 0.005498;     // m^2; > 0; side projection, pi a c
+  double surge_drag_coefficient = 0.30;  // C_D on wetted area; >= 0; calibrated (docs/physics-sources.md)
+  double sway_drag_coefficient = 1.0;    // on lateral area; >= 0; a bluff side at Re ~ 1e3-1e4
   double yaw_drag_coefficient_n_m_s2 = 3.0e-4;  // C_M in M = -C_M w|w|, N m s^2; >= 0;
                                                 // = rho C_sway (2c) a^4 / 4 for a plate of the side area
   double surge_added_mass_coefficient = 0.12;   // k1 x displaced mass; >= 0; prolate spheroid, a/b ~ 3

@@ -1,8 +1,10 @@
 #include "sim/sweep.h"
 
+#include <cmath>
 #include <iomanip>
 #include <sstream>
 
+#include "core/files.h"
 #include "core/thread_pool.h"
 #include "core/units.h"
 #include "sim/analytic_model.h"
@@ -31,13 +33,16 @@ std::vector<double> parse_modulus_range(const std::string& spec, const std::stri
   const double from = parse_quantity(spec.substr(0, first), Dimension::kPressure, field);
   const double to = parse_quantity(spec.substr(first + 1, second - first - 1), Dimension::kPressure, field);
   const double step = parse_quantity(spec.substr(second + 1), Dimension::kPressure, field);
-  if (!(from > 0) || !(to >= from) || !(step > 0) || (to - from) / step > 100000)
-    throw InputError(field + ": '" + spec +
-                     "' is out of range (expected 0 < FROM <= TO, STEP > 0, at most 100000 points)");
+  // Finite, and a step that moves FROM (1e-300 Pa is lost in 1 GPa: a loop without end).
+  if (!std::isfinite(from) || !std::isfinite(to) || !std::isfinite(step) || !(from > 0) || !(to >= from) ||
+      !(step > 0) || !((to - from) / step <= 100000) || (to > from && from + step == from))
+    throw InputError(field + ": '" + clip_for_message(spec) +
+                     "' is out of range (expected finite 0 < FROM <= TO, STEP > 0, at most 100000 points)");
   std::vector<double> values;
-  for (long i = 0;; ++i) {
+  for (long i = 0; i <= 100001; ++i) {
     const double v = from + i * step;
     if (v > to * (1 + 1e-12)) break;
+    if (!values.empty() && !(v > values.back())) break;  // a step lost in FROM
     values.push_back(v);
   }
   return values;

@@ -221,6 +221,12 @@ void calibrate(const TrialPlan& plan, const FinMeans& data, const std::string& m
     return;
   }
   const int m = static_cast<int>(f.with_data.size());
+  int repeats = 0;  // trials beyond each fin's first: the within-fin spread's degrees of freedom
+  for (const auto i : f.with_data) repeats += data.n[i] - 1;
+  if (m < 2 && repeats == 0) {  // one number: a fit with no spread to judge it by, a zero-width interval
+    c.skipped_because = "one trial of one fin measured (expected a second trial or a second fin)";
+    return;
+  }
   if (model == "drag+thrust" && m < 2) {
     c.skipped_because = "fitting drag and thrust needs measured trials of at least 2 fins";
     return;

@@ -31,6 +31,14 @@ double steady_cm_s(const SimulationResult& r) {
 }
 
 // One CSV record, quotes honoured ("a,b" and "" inside quotes). An unterminated quote leaves `open`.
+// A text cell finforge wrote with a ' before a leading = + - @ (so a spreadsheet shows it as text,
+// not a formula), as it was.
+std::string unneutralised(const std::string& cell) {
+  return cell.size() > 1 && cell[0] == '\'' && std::string("=+-@").find(cell[1]) != std::string::npos
+             ? cell.substr(1)
+             : cell;
+}
+
 std::vector<std::string> split_csv(const std::string& line, bool* open = nullptr) {
   std::vector<std::string> cells(1);
   bool quoted = false;
@@ -167,9 +175,14 @@ std::vector<MeasuredTrial> read_filled_sheet(const std::string& csv_text, const 
     const std::vector<std::string> cells = split_csv(line, &open_quote);
     const std::string at = source + ": line " + std::to_string(number);
     if (open_quote) throw InputError(at + ": a quote is not closed (expected \"...\" around a cell)");
+    if (cells.size() > header.size())
+      throw InputError(at + ": " + std::to_string(cells.size()) + " cells under " +
+                       std::to_string(header.size()) +
+                       " columns (expected one cell a column: a decimal comma such as 101,99 must be "
+                       "written 101.99 or quoted)");
     auto cell = [&](const char* name) {
       const std::size_t i = column.at(name);
-      return i < cells.size() ? trim(cells[i]) : std::string();
+      return i < cells.size() ? unneutralised(trim(cells[i])) : std::string();
     };
     MeasuredTrial t;
     t.line = number;

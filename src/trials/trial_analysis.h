@@ -13,6 +13,9 @@
 
 namespace finforge {
 
+// A filled sheet is a few kB a hundred trials; past this it is not a sheet (a device, a runaway file).
+constexpr std::size_t kMaxSheetBytes = std::size_t{4} << 20;
+
 struct MeasuredTrial {
   int trial = 0;
   std::string fin;

@@ -29,8 +29,12 @@ std::string num(double v, int precision = 4) {
   return s.str();
 }
 
-std::string csv_field(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+// A text cell: a leading = + - @ gets a ' before it, so that no spreadsheet runs it as a formula (the
+// sheet reader takes it off again); quoted when it holds a comma, quote or line break.
+std::string csv_field(const std::string& text) {
+  const bool formula = !text.empty() && std::string("=+-@").find(text[0]) != std::string::npos;
+  const std::string s = formula ? "'" + text : text;
+  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
   std::string out = "\"";
   for (const char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
   return out + "\"";
@@ -127,6 +131,8 @@ TrialPlan make_trial_plan(const std::vector<std::string>& files, const TrialPlan
     fin.design_file = f;
     fin.design = read_design_file(f, &db);
     std::string id = std::filesystem::path(f).stem().string();
+    // The fin's name goes into the sheet, the key, the figures and file names: a plain name only.
+    check_plain_name(id, "designs: " + clip_for_message(f) + ": the fin's name");
     for (int k = 2; ids.count(id) > 0; ++k)
       id = std::filesystem::path(f).stem().string() + "_" + std::to_string(k);
     ids.insert(id);

@@ -1,5 +1,6 @@
 # Run the binary as a user would.
 finforge_test(cli_tests SOURCES cli_simulate_test.cpp cli_materials_test.cpp cli_export_test.cpp cli_trials_test.cpp
+              cli_battery_test.cpp
               LIBS finforge_core)
 add_dependencies(cli_tests finforge)
 # The full pipeline, headless Chromium and every README command.

@@ -112,11 +112,15 @@ TEST(CliRun, AFailedMiddleStageKeepsEarlierOutputsAndResumeFinishes) {
   pipeline["export"]["tab_thickness_mm"] = 3;
   std::ofstream(file) << pipeline.dump();
   std::filesystem::create_directories(dir / "run");
+  std::ofstream(dir / "run" / ".finforge.lock");  // finforge's folder, as an earlier run leaves it
   std::ofstream(dir / "run" / "export") << "in the way";
   const auto failed = run_finforge("run " + file + " --out " + out + " --quiet");
   EXPECT_EQ(failed.status, 1) << failed.err;
   EXPECT_NE(failed.err.find("stage export:"), std::string::npos) << failed.err;
-  EXPECT_FALSE(std::filesystem::exists(dir / "run" / "export"));  // the failed stage left nothing behind
+  EXPECT_EQ(read_text(dir / "run" / "export"), "in the way");  // a file finforge did not write is kept
+  std::filesystem::remove(dir / "run" / "export");             // the user moves it away
+  // A file named like a script in the folder never becomes a link of the report.
+  std::ofstream(dir / "run" / "javascript:alert(1)") << "x";
   const std::string best = read_text(dir / "run" / "evolve" / "best_design.json");
   EXPECT_FALSE(best.empty());
   EXPECT_TRUE(std::filesystem::exists(dir / "run" / "match" / "printable_design.json"));
@@ -130,6 +134,7 @@ TEST(CliRun, AFailedMiddleStageKeepsEarlierOutputsAndResumeFinishes) {
   EXPECT_NE(resumed.err.find("[2/5] match: done earlier, skipped"), std::string::npos) << resumed.err;
   EXPECT_EQ(read_text(dir / "run" / "evolve" / "best_design.json"), best);
   EXPECT_TRUE(std::filesystem::exists(dir / "run" / "report.html"));
+  EXPECT_EQ(read_text(dir / "run" / "report.html").find("javascript:"), std::string::npos);
 }
 
 }  // namespace

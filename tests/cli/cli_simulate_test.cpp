@@ -71,21 +71,20 @@ TEST_P(CliBadInput, OneLineErrorExitTwoNothingWritten) {
 
 INSTANTIATE_TEST_SUITE_P(
     EveryKind, CliBadInput,
-    testing::Values(
-        BadInput{"--modulus -1GPa", "fin.youngs_modulus_gpa: -1"},
-        BadInput{"--modulus 0GPa", "youngs_modulus"},
-        BadInput{"--modulus 8cm", "--modulus: '8cm' is not a pressure"},
-        BadInput{"--length -3cm", "fin.length_cm: -3"}, BadInput{"--height 0mm", "fin.height_cm"},
-        BadInput{"--thickness 0mm", "fin.thickness_mm"}, BadInput{"--segments 0", "fin.segments: 0"},
-        BadInput{"--segments 51", "fin.segments: 51"}, BadInput{"--segments three", "--segments: 'three'"},
-        BadInput{"--dt 0ms", "simulation.time_step_ms: 0"},
-        BadInput{"--dt 25ms", "simulation.time_step_ms: 25"},
-        BadInput{"--duration 0s", "simulation.duration_s: 0"}, BadInput{"--dt 3Hz", "--dt"},
-        BadInput{"--frequency 1s", "--frequency"}, BadInput{"--amplitude 15", "no unit"},
-        BadInput{"--hydro cfd", "--hydro: 'cfd'"},
-        BadInput{FINFORGE_SOURCE_DIR "/tests/data/malformed.json", "malformed JSON"},
-        BadInput{FINFORGE_SOURCE_DIR "/tests/data/unknown_key.json", "fin.lenght_cm: unknown key"},
-        BadInput{"/nonexistent/design.json", "cannot be read"}));
+    testing::Values(BadInput{"--modulus -1GPa", "--modulus: -1"}, BadInput{"--modulus 0GPa", "--modulus: 0"},
+                    BadInput{"--modulus 8cm", "--modulus: '8cm' is not a pressure"},
+                    BadInput{"--length -3cm", "--length: -3"}, BadInput{"--height 0mm", "--height: 0"},
+                    BadInput{"--thickness 0mm", "--thickness: 0"}, BadInput{"--segments 0", "--segments: 0"},
+                    BadInput{"--segments 51", "--segments: 51"},
+                    BadInput{"--segments three", "--segments: 'three'"}, BadInput{"--dt 0ms", "--dt: 0"},
+                    BadInput{"--dt 25ms", "--dt: 25"}, BadInput{"--duration 0s", "--duration: 0"},
+                    BadInput{"--dt 3Hz", "--dt"}, BadInput{"--frequency 1s", "--frequency"},
+                    BadInput{"--amplitude 15", "no unit"}, BadInput{"--hydro cfd", "--hydro: 'cfd'"},
+                    BadInput{"--modulus ''", "--modulus: ''"},
+                    BadInput{FINFORGE_SOURCE_DIR "/tests/data/malformed.json", "malformed JSON"},
+                    BadInput{FINFORGE_SOURCE_DIR "/tests/data/unknown_key.json",
+                             "fin.lenght_cm: unknown key"},
+                    BadInput{"/nonexistent/design.json", "cannot be read"}));
 
 TEST(CliHelp, ShowsEveryOptionWithItsDefaultAndUnit) {
   const auto r = run_finforge("simulate --help");

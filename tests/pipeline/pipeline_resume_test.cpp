@@ -36,14 +36,16 @@ TEST(PipelineResume, AfterAFailedExportSkipsDoneStagesAndMatchesAnUninterruptedR
   // A fault in the middle: the export folder's name is taken by a file.
   PipelineOptions cut;
   cut.out_dir = (dir / "cut").string();
-  std::filesystem::create_directories(dir / "cut");
+  { const OutputFolderLock mark(cut.out_dir, "--out"); }  // finforge's folder, as a first run leaves it
   std::ofstream(dir / "cut" / "export") << "in the way";
   EXPECT_THROW(
       run_pipeline(pipeline_from_json(quick_pipeline(3), "pipeline.json", shared_default_material_database()),
                    cut),
       std::runtime_error);
   EXPECT_TRUE(std::filesystem::exists(dir / "cut" / "match" / "printable_design.json"));
-  EXPECT_FALSE(std::filesystem::exists(dir / "cut" / "export"));  // the failed stage left nothing behind
+  EXPECT_EQ(read_text(dir / "cut" / "export"),
+            "in the way");                          // a file finforge did not write is never deleted
+  std::filesystem::remove(dir / "cut" / "export");  // the user moves it away
 
   cut.resume = true;
   const PipelineResult resumed = run_pipeline(

@@ -1,0 +1,153 @@
+// The pipeline file: its reader, the database key, and every stage's settings checked before the first
+// stage runs.
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+
+#include "core/error.h"
+#include "core/json_reader.h"
+#include "pipeline/pipeline.h"
+
+namespace finforge {
+
+extern const char* const kEmbeddedDefaultPipelineJson;
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string str(double v) {
+  std::ostringstream s;
+  s.precision(4);
+  s << v;
+  return s.str();
+}
+
+}  // namespace
+
+namespace {
+
+// "database": {"materials_file", "printer_file"} (relative to the pipeline file; either may be left out
+// for the embedded one); absent, the database the caller handed in.
+std::shared_ptr<const MaterialDatabase> read_database_key(JsonObjectReader& r, const std::string& base_dir,
+                                                          std::shared_ptr<const MaterialDatabase> fallback) {
+  const nlohmann::json* key = r.child("database");
+  if (key == nullptr) {
+    if (!fallback) throw std::logic_error("pipeline: no materials database was handed to the reader");
+    return fallback;
+  }
+  JsonObjectReader dr(*key, r.field("database"));
+  std::string materials, printer;
+  const auto relative = [&](std::string& path) {
+    if (!path.empty() && !fs::path(path).is_absolute()) path = (fs::path(base_dir) / path).string();
+  };
+  dr.string("materials_file", materials);
+  dr.string("printer_file", printer);
+  dr.reject_unknown_keys();
+  relative(materials);
+  relative(printer);
+  return std::make_shared<const MaterialDatabase>(read_material_database(materials, printer));
+}
+
+// Every stage's settings, checked before the first stage runs: a bad tab or replicate count must not
+// cost an evolution first.
+void validate_stage_settings(const PipelineDef& p, const std::string& source) {
+  const MaterialDatabase& db = *p.database;
+  const TabDef& tab = p.export_options.tab;
+  if (tab.enabled) {
+    if (!(tab.length_m > 0) || !std::isfinite(tab.length_m))
+      throw InputError(source + ": export.tab_length_mm: " + str(tab.length_m * 1e3) + " (expected > 0)");
+    if (!(tab.thickness_m > 0) || !(tab.thickness_m <= db.printer().tray_z_m))
+      throw InputError(source + ": export.tab_thickness_mm: " + str(tab.thickness_m * 1e3) +
+                       " (expected 0 .. " + str(db.printer().tray_z_m * 1e3) + " mm, the printer's height)");
+    if (!tab.material_code.empty()) db.at(tab.material_code, source + ": export.tab_material");
+  }
+  try {
+    validate(p.trials);
+  } catch (const InputError& e) {
+    throw InputError(source + ": trials: " + e.what());
+  }
+}
+
+}  // namespace
+
+PipelineDef pipeline_from_json(const nlohmann::json& doc, const std::string& source,
+                               std::shared_ptr<const MaterialDatabase> database,
+                               const std::string& base_dir) {
+  PipelineDef p;
+  p.source = doc;
+  p.match.robust = true;
+  JsonObjectReader r(doc, source);
+  r.string("description", p.description);
+  p.database = read_database_key(r, base_dir, std::move(database));
+  const nlohmann::json* experiment = r.child("experiment");
+  std::string experiment_file;
+  r.string("experiment_file", experiment_file);
+  if ((experiment == nullptr) == experiment_file.empty())
+    throw InputError(r.field("experiment") + ": give exactly one of experiment and experiment_file");
+  if (experiment != nullptr) {
+    p.experiment = experiment_from_json(*experiment, source + ": experiment", p.database, base_dir);
+  } else {
+    const fs::path f = fs::path(experiment_file).is_absolute() ? fs::path(experiment_file)
+                                                               : fs::path(base_dir) / experiment_file;
+    p.experiment = read_experiment_file(f.string(), p.database);
+  }
+  if (const nlohmann::json* m = r.child("match")) {
+    JsonObjectReader mr(*m, r.field("match"));
+    mr.boolean("robust", p.match.robust);
+    mr.integer("samples", p.match.samples);
+    long long seed = 1;
+    if (mr.integer("seed", seed)) p.match.seed = static_cast<std::uint64_t>(std::max(0LL, seed));
+    mr.integer("top", p.match_top);
+    mr.reject_unknown_keys();
+    if (p.match_top < 1)
+      throw InputError(mr.field("top") + ": " + std::to_string(p.match_top) + " (expected >= 1)");
+    if (p.match.samples < 0 || p.match.samples > 1000)
+      throw InputError(mr.field("samples") + ": " + std::to_string(p.match.samples) +
+                       " (expected 0 .. 1000)");
+  }
+  if (const nlohmann::json* e = r.child("export")) {
+    JsonObjectReader er(*e, r.field("export"));
+    er.boolean("tab", p.export_options.tab.enabled);
+    er.number("tab_length_mm", p.export_options.tab.length_m, 1e-3);
+    er.number("tab_thickness_mm", p.export_options.tab.thickness_m, 1e-3);
+    er.string("tab_material", p.export_options.tab.material_code);
+    if (er.string("holes", p.holes) && !p.holes.empty())
+      parse_holes(p.holes, er.field("holes"), p.export_options.tab);
+    er.reject_unknown_keys();
+  }
+  if (const nlohmann::json* t = r.child("trials")) {
+    JsonObjectReader tr(*t, r.field("trials"));
+    tr.integer("replicates", p.trials.replicates);
+    long long seed = 1;
+    if (tr.integer("seed", seed)) p.trials.seed = static_cast<std::uint64_t>(std::max(0LL, seed));
+    tr.number("distance_m", p.trials.distance_m);
+    tr.number("settle_s", p.trials.settle_s);
+    tr.number("assumed_sd_cm_s", p.trials.assumed_sd_m_s, 0.01);
+    tr.number("reference_modulus_gpa", p.reference_modulus_pa, 1e9);
+    tr.number("reference_thickness_mm", p.reference_thickness_m, 1e-3);
+    tr.reject_unknown_keys();
+    if (!(p.reference_modulus_pa > 0)) throw InputError(tr.field("reference_modulus_gpa") + ": not positive");
+    if (!(p.reference_thickness_m > 0))
+      throw InputError(tr.field("reference_thickness_mm") + ": not positive");
+  }
+  r.integer("threads", p.threads);
+  r.reject_unknown_keys();
+  if (p.threads < 0)
+    throw InputError(r.field("threads") + ": " + std::to_string(p.threads) + " (expected >= 0)");
+  validate_stage_settings(p, source);
+  return p;
+}
+
+PipelineDef read_pipeline_file(const std::string& path, std::shared_ptr<const MaterialDatabase> database) {
+  return pipeline_from_json(read_json_file(path), path, std::move(database),
+                            fs::path(path).parent_path().string());
+}
+
+PipelineDef default_pipeline(std::shared_ptr<const MaterialDatabase> database) {
+  return pipeline_from_json(parse_json_text(kEmbeddedDefaultPipelineJson, "pipeline_default.json (embedded)"),
+                            "pipeline_default.json (embedded)", std::move(database));
+}
+
+}  // namespace finforge
