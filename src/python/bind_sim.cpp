@@ -73,6 +73,9 @@ py::dict simulate_design(const FinDesign& design, bool trajectory, double sample
     SimulationOptions options;
     if (trajectory) options.observer = &recorder;
     options.sample_interval_s = sample_interval_s;
+    // Every 2 000 steps the GIL is taken to run Python's signal handlers: Ctrl-C stops a long run.
+    const std::function<void()> interrupt = [] { with_gil([] {}); };
+    options.interrupt = &interrupt;
     r = simulate(model, options);
   });
   nlohmann::json j = result_to_json(r);

@@ -406,6 +406,7 @@ SimulationResult simulate(const FishModel& model, const SimulationOptions& optio
     bookkeeping(w, s, window, step + 1);
     if (options.observer != nullptr && (step + 1) % sample_every == 0)
       emit_frame(w, s, *options.observer, (step + 1) * dt);
+    if (options.interrupt != nullptr && (step + 1) % kInterruptSteps == 0) (*options.interrupt)();
   }
   return finished(w, s, model, n_steps, window);
 }

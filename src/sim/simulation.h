@@ -2,6 +2,7 @@
 // FishModel is immutable and may be shared by threads; each simulate() call owns its ODE world.
 #pragma once
 
+#include <functional>
 #include <span>
 #include <string>
 #include <vector>
@@ -62,7 +63,11 @@ class TrajectoryObserver {
 struct SimulationOptions {
   TrajectoryObserver* observer = nullptr;  // not owned; nullptr: no trajectory
   double sample_interval_s = 0.01;         // observer sampling; the step is used when larger
+  // Called every kInterruptSteps steps when set; it may throw to stop a long run (Python's Ctrl-C). The
+  // run's numbers do not depend on it.
+  const std::function<void()>* interrupt = nullptr;
 };
+constexpr long kInterruptSteps = 2000;
 
 // The steady window: the last `steady_cycles` whole tail-beat cycles that fit in `n_steps` steps, as
 // [start_step, end_step) in steps from rest; the whole run when not even one cycle fits.

@@ -39,3 +39,53 @@ def test_simulations_in_threads_equal_serial_ones():
     for t in threads:
         t.join()
     assert out == serial
+
+
+def test_ctrl_c_stops_one_long_simulation():
+    # An hour of swimming at 20 segments is minutes of C++: SIGINT must reach it within a few thousand steps.
+    import os
+    import subprocess
+    import sys
+
+    script = """
+import os, signal, threading, time, finforge
+threading.Timer(1.0, lambda: os.kill(os.getpid(), signal.SIGINT)).start()
+t = time.monotonic()
+try:
+    finforge.simulate({"fin": {"segments": 20}, "simulation": {"duration_s": 3600, "time_step_ms": 2}})
+    print("finished")
+except KeyboardInterrupt:
+    print("interrupted after", time.monotonic() - t)
+"""
+    r = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=300, env=os.environ)
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.startswith("interrupted after"), r.stdout
+    assert float(r.stdout.split()[-1]) < 20
+
+
+def test_dicts_that_contain_themselves_or_nest_deeply_are_value_errors():
+    import pytest
+
+    looped = {}
+    looped["fin"] = looped
+    with pytest.raises(ValueError, match="nested deeper than 64 levels"):
+        finforge.simulate(looped)
+    deep = []
+    for _ in range(100_000):
+        deep = [deep]
+    with pytest.raises(ValueError, match="nested deeper than 64 levels"):
+        finforge.simulate({"fin": {"bands": deep}})
+
+
+def test_first_arrays_from_two_threads_do_not_deadlock():
+    out = [None, None]
+
+    def run(i):
+        out[i] = finforge.simulate({"simulation": {"duration_s": 1}}, trajectory=True)
+
+    threads = [threading.Thread(target=run, args=(i,)) for i in range(2)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join(timeout=60)
+    assert all(o is not None and len(o["trajectory"]["time_s"]) > 0 for o in out)
