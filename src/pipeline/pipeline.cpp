@@ -11,6 +11,7 @@
 #include "core/output_lock.h"
 #include "core/thread_pool.h"
 #include "evolve/evolution_runner.h"
+#include "pipeline/number_text.h"
 #include "pipeline/pipeline_report.h"
 #include "sim/design_io.h"
 
@@ -21,10 +22,7 @@ namespace {
 namespace fs = std::filesystem;
 
 std::string str(double v) {
-  std::ostringstream s;
-  s.precision(4);
-  s << v;
-  return s.str();
+  return number_text(v);
 }
 
 nlohmann::json read_state(const fs::path& dir) {

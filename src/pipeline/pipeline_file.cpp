@@ -7,6 +7,7 @@
 
 #include "core/error.h"
 #include "core/json_reader.h"
+#include "pipeline/number_text.h"
 #include "pipeline/pipeline.h"
 
 namespace finforge {
@@ -18,10 +19,7 @@ namespace {
 namespace fs = std::filesystem;
 
 std::string str(double v) {
-  std::ostringstream s;
-  s.precision(4);
-  s << v;
-  return s.str();
+  return number_text(v);
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include "core/svg_plot.h"
 #include "export/mesh_files.h"
 #include "pipeline/fin_figures.h"
+#include "pipeline/number_text.h"
 #include "sim/design_io.h"
 #include "sim/simulation.h"
 #include "sim/trajectory.h"
@@ -28,10 +29,7 @@ std::string read_file(const fs::path& p) {
 }
 
 std::string num(double v, int precision = 4) {
-  std::ostringstream s;
-  s.precision(precision);
-  s << v;
-  return s.str();
+  return number_text(v, precision);
 }
 
 std::string svg_image(const std::string& svg, const std::string& alt) {
