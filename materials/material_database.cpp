@@ -6,6 +6,7 @@
 #include <set>
 #include <sstream>
 
+#include "core/files.h"
 #include "core/json_reader.h"
 
 namespace finforge {
@@ -341,8 +342,8 @@ const Material& MaterialDatabase::at(const std::string& code, const std::string&
   if (const Material* m = find(code)) return *m;
   std::string known;
   for (const Material* m : printable()) known += (known.empty() ? "" : ", ") + m->code;
-  throw InputError(field + ": '" + code + "' is not in the materials database (expected one of " + known +
-                   ")");
+  throw InputError(field + ": '" + clip_for_message(code) +
+                   "' is not in the materials database (expected one of " + known + ")");
 }
 
 std::vector<const Material*> MaterialDatabase::printable() const {

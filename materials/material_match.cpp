@@ -201,7 +201,7 @@ void predict_speeds(const MaterialDatabase& db, const FinDesign& design, const M
     cases[i] = cases_for(*m.material, m.printed_thickness_m, db.printer(), options, db_index);
     for (const Case& c : cases[i]) designs.push_back(design_for(design, *m.material, c));
   }
-  const std::vector<SimulationResult> results = simulate_all(designs, options.threads);
+  const std::vector<SimulationResult> results = simulate_all(designs, options.threads, options.interrupt);
   std::size_t j = 0;
   for (std::size_t i = 0; i < cases.size(); ++i) {
     SpeedRange range;

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -57,6 +58,9 @@ struct MatchOptions {
   std::uint64_t seed = 1;     // for those draws
   int threads = 0;            // 0 = all cores; results do not depend on it
   bool steady_speed = false;  // the speed over the last cycles (what a tank trial times), not the mean
+  // Passed to every simulation (SimulationOptions::interrupt): Python's Ctrl-C. Not owned; no effect on
+  // the numbers.
+  const std::function<void()>* interrupt = nullptr;
 };
 
 struct MatchReport {

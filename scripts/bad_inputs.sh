@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The hand-made bad inputs of issue "Nothing a user types or a disk does crashes finforge", run against a
 # finforge binary and classified: refused (exit 2, one line on stderr), crash (a signal), hang (over 60 s),
-# silent (exit 0: accepted), failed (another exit status), partial (an output left behind by a refusal).
+# silent (exit 0: accepted), failed (another exit status), partial (an output left behind by a refusal),
+# long (refused, but with a message over 2 100 bytes).
 #   scripts/bad_inputs.sh BINARY [WORK_DIR]     prints one line per input, then the counts by class
 # Nothing outside WORK_DIR is written (the output that is not a regular file is a fifo made there).
 set -uo pipefail
@@ -21,6 +22,7 @@ echo '{"simulation": {"duration_s": 1e9}}' > endless.json
 echo '{"water": {"density_kg_m3": 1e308}}' > dense_water.json
 printf '\xEF\xBB\xBFtrial,block,fin,measured_time_s,measured_distance_m,notes\r\n' > bom.csv
 echo '{"fin": {"segments": 3, "segments": 40}}' > duplicate_key.json
+python3 -c "print('{\"fin\": {\"segments\": [' + ','.join(['1'] * 200000) + ']}}')" > huge_array.json
 rm -f fifo_in.json && mkfifo fifo_in.json  # an input that would block a reader for ever
 cp "$ex/trials/paper_six_fins/1_flx980.json" "$(printf 'x\001y.json')"  # a control character in a fin's name
 mkdir -p user_folder && echo "the user's" > user_folder/report.html  # a folder finforge did not make
@@ -35,6 +37,7 @@ check() {  # check NAME OUTPUT_TO_BE_ABSENT COMMAND...
   if [ $rc -eq 124 ]; then class=hang
   elif [ $rc -gt 128 ]; then class=crash
   elif [ $rc -eq 0 ]; then class=silent
+  elif [ $rc -eq 2 ] && [ "$(wc -l <stderr.txt)" -le 1 ] && [ "$(wc -c <stderr.txt)" -gt 2100 ]; then class=long
   elif [ $rc -eq 2 ] && [ "$(wc -l <stderr.txt)" -le 1 ]; then class=refused
   else class=failed; fi
   if [ "$class" != silent ] && [ -n "$output" ] && [ -e "$output" ]; then class=partial; fi
@@ -84,7 +87,8 @@ check sweep-overflow "" "$bin" sweep --sweep-modulus 1e300GPa:1e301GPa:1GPa
 check bench-inf "" "$bin" bench --seconds inf
 check threads-100000 out_e "$bin" evolve "$ex/quick.json" --out out_e --threads 100000 --quiet
 check thickness-flag-empty "" "$bin" simulate --thickness ""
+check huge-array "" "$bin" simulate huge_array.json
 check name-control-char out_t "$bin" trials plan "$(printf 'x\001y.json')" --out out_t
 printf '\n'
-for c in refused silent crash hang failed partial; do printf '%s: %s  ' "$c" "${counts[$c]:-0}"; done
+for c in refused silent crash hang failed partial long; do printf '%s: %s  ' "$c" "${counts[$c]:-0}"; done
 printf '\n'

@@ -38,4 +38,8 @@ if [ "$pass" = address ]; then
   for reader in design experiment pipeline checkpoint plan trial_csv database; do
     ./tests/fuzz/fuzz_readers "$reader" ../tests/fuzz/corpus "${FUZZ_INPUTS:-100000}" 2026 2>&1 | grep -v "^ODE Message\|^$"
   done
+  # The judge over finforge's own files: a changed value must be refused or read differently.
+  for reader in design experiment plan; do
+    ./tests/fuzz/fuzz_readers "judge-$reader" ../tests/fuzz/corpus 20000 2026
+  done
 fi

@@ -48,7 +48,7 @@ bool JsonObjectReader::number(const std::string& key, double& out, double scale)
   const nlohmann::json* v = child(key);
   if (v == nullptr) return false;
   if (!v->is_number() || !std::isfinite(v->get<double>()))
-    throw InputError(field(key) + ": " + v->dump() + " is not a number (expected a finite number)");
+    throw InputError(field(key) + ": " + excerpt(*v) + " is not a number (expected a finite number)");
   out = v->get<double>() * scale;
   return true;
 }
@@ -56,7 +56,7 @@ bool JsonObjectReader::number(const std::string& key, double& out, double scale)
 bool JsonObjectReader::integer(const std::string& key, long long& out) {
   const nlohmann::json* v = child(key);
   if (v == nullptr) return false;
-  if (!v->is_number_integer()) throw InputError(field(key) + ": " + v->dump() + " is not an integer");
+  if (!v->is_number_integer()) throw InputError(field(key) + ": " + excerpt(*v) + " is not an integer");
   out = v->get<long long>();
   return true;
 }
@@ -74,7 +74,7 @@ bool JsonObjectReader::integer(const std::string& key, int& out) {
 bool JsonObjectReader::boolean(const std::string& key, bool& out) {
   const nlohmann::json* v = child(key);
   if (v == nullptr) return false;
-  if (!v->is_boolean()) throw InputError(field(key) + ": " + v->dump() + " is not true or false");
+  if (!v->is_boolean()) throw InputError(field(key) + ": " + excerpt(*v) + " is not true or false");
   out = v->get<bool>();
   return true;
 }
@@ -82,7 +82,7 @@ bool JsonObjectReader::boolean(const std::string& key, bool& out) {
 bool JsonObjectReader::string(const std::string& key, std::string& out) {
   const nlohmann::json* v = child(key);
   if (v == nullptr) return false;
-  if (!v->is_string()) throw InputError(field(key) + ": " + v->dump() + " is not a string");
+  if (!v->is_string()) throw InputError(field(key) + ": " + excerpt(*v) + " is not a string");
   out = v->get<std::string>();
   return true;
 }
@@ -92,7 +92,7 @@ void JsonObjectReader::reject_unknown_keys() const {
     if (known_.count(key) == 0) {
       std::string expected;
       for (const auto& k : known_) expected += (expected.empty() ? "" : ", ") + k;
-      throw InputError(field(key) + ": unknown key (expected one of: " + expected + ")");
+      throw InputError(field(clip_for_message(key)) + ": unknown key (expected one of: " + expected + ")");
     }
   }
 }

@@ -118,8 +118,8 @@ void read_genes(JsonObjectReader& r, ExperimentDef& e) {
     JsonObjectReader g((*genes)[i], r.field("genes[" + std::to_string(i) + "]"));
     GeneDef def;
     g.string("name", def.name);
-    g.number("min", def.min);
-    g.number("max", def.max);
+    def.bounds_given = g.number("min", def.min);
+    def.bounds_given = g.number("max", def.max) || def.bounds_given;
     g.number("mutation_variance", def.mutation_variance);
     g.reject_unknown_keys();
     e.genes.push_back(def);
@@ -153,12 +153,18 @@ void read_printable(JsonObjectReader& r, ExperimentDef& e) {
                          e.resins[1] + " (expected materials of the loaded resins)");
     }
   }
-  for (GeneDef& g : e.genes) {
+  for (std::size_t i = 0; i < e.genes.size(); ++i) {
+    GeneDef& g = e.genes[i];
     const bool band_material = g.name.rfind("band_", 0) == 0 && g.name.find("_material") != std::string::npos;
-    if (g.name == "material" || band_material) {
-      g.min = 0.0;
-      g.max = static_cast<double>(band_material ? e.band_materials.size() : e.materials.size());
-    }
+    if (!(g.name == "material" || band_material)) continue;
+    const double choices = static_cast<double>(band_material ? e.band_materials.size() : e.materials.size());
+    // A written experiment carries the derived bounds; other ones would be silently replaced.
+    if (g.bounds_given && (g.min != 0.0 || g.max != choices))
+      throw InputError("genes[" + std::to_string(i) + "]: min " + str(g.min) + ", max " + str(g.max) +
+                       " (expected 0 and " + str(choices) +
+                       ", the number of choices, or no min and max: a material gene indexes its choices)");
+    g.min = 0.0;
+    g.max = choices;
   }
 }
 

@@ -57,6 +57,8 @@ struct GeneDef {
   double min = 0.0;
   double max = 1.0;
   double mutation_variance = 0.01;  // Gaussian step variance, gene units squared
+  // Read from the file: a material gene's bounds are the number of choices, so given ones must agree.
+  bool bounds_given = false;
 };
 
 // The gene names a fin genome may use.

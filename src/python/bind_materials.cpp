@@ -35,12 +35,14 @@ py::dict match(const py::object& modulus_gpa, const py::object& design_object, i
   if (o.threads < 0)
     throw InputError("threads: " + std::to_string(o.threads) + " is out of range (expected >= 0)");
   nlohmann::json report_json;
-  without_gil([&] {
+  run_interruptible([&](const std::function<void()>& interrupt) {
     MatchReport report = rank_materials(*db, target);
     if (design) {
       FinDesign at_target = *design;
       at_target.fin.material.youngs_modulus_pa = target;
-      predict_matches(*db, at_target, o, report);
+      MatchOptions options = o;
+      options.interrupt = &interrupt;  // Ctrl-C stops the 100-odd simulations of a match
+      predict_matches(*db, at_target, options, report);
     }
     if (report.matches.size() > static_cast<std::size_t>(top)) report.matches.resize(top);
     report_json = match_report_to_json(report);

@@ -34,5 +34,10 @@ void without_gil(const std::function<void()>& body);
 // From inside without_gil: takes the GIL, runs `python` (and Python's signal handlers); an exception
 // there is kept and the C++ stack unwound.
 void with_gil(const std::function<void()>& python);
+// Runs `body` on a helper thread with the GIL released while this thread (Python's main thread, the
+// only one that sees signals) checks for Ctrl-C every 50 ms. `body` passes `interrupt` to its
+// simulations (SimulationOptions::interrupt, MatchOptions::interrupt); after a signal every call of it
+// throws, so the workers stop within one interrupt interval and the Python exception is raised here.
+void run_interruptible(const std::function<void(const std::function<void()>& interrupt)>& body);
 
 }  // namespace finforge::python

@@ -1,4 +1,9 @@
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <mutex>
 #include <optional>
+#include <thread>
 
 #include "python/bindings.h"
 
@@ -9,6 +14,8 @@ namespace {
 
 // Thrown through the C++ stack from with_gil(); not a std::exception, so no layer catches it as an error.
 struct PythonRaised {};
+// Thrown by run_interruptible()'s hook after a signal; caught there.
+struct Interrupted {};
 
 // The pending Python exception of the current without_gil() call, per thread (calls may nest in threads).
 thread_local std::optional<py::error_already_set>* pending = nullptr;
@@ -41,6 +48,49 @@ void with_gil(const std::function<void()>& python) {
     pending->emplace(std::move(e));
     throw PythonRaised{};
   }
+}
+
+void run_interruptible(const std::function<void(const std::function<void()>& interrupt)>& body) {
+  std::atomic<bool> stop = false;
+  const std::function<void()> interrupt = [&stop] {
+    if (stop.load(std::memory_order_relaxed)) throw Interrupted{};
+  };
+  std::mutex mutex;
+  std::condition_variable finished;
+  bool done = false;
+  std::exception_ptr error;
+  std::optional<py::error_already_set> raised;
+  {
+    py::gil_scoped_release release;
+    std::thread worker([&] {
+      try {
+        body(interrupt);
+      } catch (const Interrupted&) {
+      } catch (...) {
+        error = std::current_exception();
+      }
+      std::lock_guard lock(mutex);
+      done = true;
+      finished.notify_all();
+    });
+    std::unique_lock lock(mutex);
+    while (!finished.wait_for(lock, std::chrono::milliseconds(50), [&] { return done; })) {
+      if (raised) continue;
+      lock.unlock();
+      {
+        py::gil_scoped_acquire acquire;
+        if (PyErr_CheckSignals() != 0) {
+          raised.emplace();  // fetches KeyboardInterrupt (or what the handler raised)
+          stop = true;
+        }
+      }
+      lock.lock();
+    }
+    lock.unlock();
+    worker.join();
+  }
+  if (raised) throw std::move(*raised);
+  if (error) std::rethrow_exception(error);
 }
 
 }  // namespace finforge::python

@@ -4,17 +4,24 @@
 
 namespace finforge {
 
-std::vector<SimulationResult> simulate_all(std::span<const FinDesign> designs, ThreadPool& pool) {
+std::vector<SimulationResult> simulate_all(std::span<const FinDesign> designs, ThreadPool& pool,
+                                           const std::function<void()>* interrupt) {
   std::vector<SimulationResult> results(designs.size());
-  pool.parallel_for(designs.size(), [&](std::size_t i) { results[i] = simulate(make_model(designs[i])); });
+  SimulationOptions options;
+  options.interrupt = interrupt;
+  pool.parallel_for(designs.size(), [&](std::size_t i) {
+    if (interrupt != nullptr) (*interrupt)();  // also between runs: a batch of short runs stops too
+    results[i] = simulate(make_model(designs[i]), options);
+  });
   return results;
 }
 
-std::vector<SimulationResult> simulate_all(std::span<const FinDesign> designs, int threads) {
+std::vector<SimulationResult> simulate_all(std::span<const FinDesign> designs, int threads,
+                                           const std::function<void()>* interrupt) {
   // No more workers than designs: a pool's threads are started even when idle.
   const int workers = std::min<int>(resolve_thread_count(threads), static_cast<int>(designs.size()));
   ThreadPool pool(workers);
-  return simulate_all(designs, pool);
+  return simulate_all(designs, pool, interrupt);
 }
 
 }  // namespace finforge

@@ -13,8 +13,11 @@ namespace finforge {
 
 // Simulates every design from rest, in input order, on `threads` workers (0: every core). Each result
 // depends only on its design, so the thread count never changes a byte. A design that fails
-// validation throws its InputError (the first such design's).
-std::vector<SimulationResult> simulate_all(std::span<const FinDesign> designs, int threads);
-std::vector<SimulationResult> simulate_all(std::span<const FinDesign> designs, ThreadPool& pool);
+// validation throws its InputError (the first such design's). `interrupt`, when set, is every run's
+// SimulationOptions::interrupt (it may be called from any worker; a throw stops the batch).
+std::vector<SimulationResult> simulate_all(std::span<const FinDesign> designs, int threads,
+                                           const std::function<void()>* interrupt = nullptr);
+std::vector<SimulationResult> simulate_all(std::span<const FinDesign> designs, ThreadPool& pool,
+                                           const std::function<void()>* interrupt = nullptr);
 
 }  // namespace finforge

@@ -3,6 +3,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "core/files.h"
 #include "core/json_reader.h"
 #include "core/units.h"
 #include "sim/calibration.h"
@@ -49,7 +50,7 @@ FinMaterial read_material(JsonObjectReader& r, const FinMaterial& inherited,
     if (catalogue != nullptr)
       m = catalogue->fin_material(code, r.field("material"));
     else if (r.child("youngs_modulus_gpa") == nullptr)
-      throw InputError(r.field("material") + ": '" + code +
+      throw InputError(r.field("material") + ": '" + clip_for_message(code) +
                        "' with no youngs_modulus_gpa and no materials database to look it up (expected a "
                        "modulus beside the code, or a reader given the database)");
     m.code = code;

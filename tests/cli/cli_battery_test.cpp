@@ -90,6 +90,25 @@ TEST(Battery, AHugeHolePatternIsOneShortLine) {
   EXPECT_LT(r.err.size(), 400u);
 }
 
+// 10. A huge value anywhere in a file (an array where a number goes, a long code, a long key) is quoted
+// in a short message, never echoed whole (a 200 000-element array made a 1.3 MB message).
+TEST(Battery, AHugeValueInAFileMakesAShortMessage) {
+  const auto dir = scratch_dir("battery_huge");
+  nlohmann::json segments = nlohmann::json::array();
+  for (int i = 0; i < 200000; ++i) segments.push_back(i);
+  const std::vector<std::pair<std::string, nlohmann::json>> cases = {
+      {"fin.segments", {{"fin", {{"segments", segments}}}}},
+      {"fin.material", {{"fin", {{"material", std::string(300000, 'x')}}}}},
+      {"unknown key", {{"fin", {{std::string(200000, 'k'), 1}}}}}};
+  for (const auto& [names, doc] : cases) {
+    const auto path = (dir / "huge.json").string();
+    std::ofstream(path) << doc.dump();
+    const auto r = run_finforge("simulate " + path);
+    EXPECT_ONE_LINE_ERROR(r, names);
+    EXPECT_LT(r.err.size(), 2100u) << names;
+  }
+}
+
 // 5. A checkpoint no run could have written is refused.
 TEST(Battery, ATamperedCheckpointIsRefused) {
   const auto dir = scratch_dir("battery_checkpoint");

@@ -7,6 +7,7 @@
 #include <array>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <regex>
 #include <sstream>
 
@@ -15,6 +16,8 @@
 namespace finforge {
 namespace {
 
+using testing_support::capture_stdout;
+using testing_support::CommandResult;
 using testing_support::read_text;
 using testing_support::scratch_dir;
 
@@ -63,9 +66,30 @@ TEST(Readme, SetUpCommandsAreTheMainJobAndWhatCiRuns) {
   EXPECT_NE(read_text(FINFORGE_SOURCE_DIR "/.ci/run").find(setup[1]), std::string::npos);
 }
 
+// Every SVG and HTML page under `root` parses as XML / closes what it opens (tests/support/wellformed.py),
+// and there are at least `min_pages` of them.
+void expect_well_formed_pages(const std::filesystem::path& root, int min_pages) {
+  const CommandResult r =
+      capture_stdout("/usr/bin/python3 " FINFORGE_SOURCE_DIR "/tests/support/wellformed.py " + root.string() +
+                     " " + std::to_string(min_pages));
+  EXPECT_EQ(r.status, 0) << r.out;
+}
+
+TEST(Readme, TheWellFormedCheckFindsABrokenPage) {
+  const auto root = scratch_dir("wellformed");
+  std::ofstream(root / "figure.svg") << "<svg><text>a \x01 b</text></svg>";
+  std::ofstream(root / "report.html") << "<html><body><p>a <b>b</p></body></html>";
+  const CommandResult r =
+      capture_stdout("/usr/bin/python3 " FINFORGE_SOURCE_DIR "/tests/support/wellformed.py " + root.string());
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.out.find("figure.svg: not well-formed"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("</p> closes <b>"), std::string::npos) << r.out;
+}
+
 // Runs each command in a scratch folder laid out as the repository root (build/finforge, examples/,
-// and `module_dir` as build/python when given); each must exit 0.
-void run_in_scratch(const std::string& name, const std::vector<std::string>& commands,
+// and `module_dir` as build/python when given); each must exit 0, and every page they write must be
+// well-formed.
+void run_in_scratch(const std::string& name, const std::vector<std::string>& commands, int min_pages,
                     const std::filesystem::path& module_dir = {}) {
   const auto root = scratch_dir(name);
   std::filesystem::create_directories(root / "build");
@@ -79,12 +103,13 @@ void run_in_scratch(const std::string& name, const std::vector<std::string>& com
     EXPECT_TRUE(WIFEXITED(raw) && WEXITSTATUS(raw) == 0) << command << "\n"
                                                          << read_text(root / "out" / "last_error.txt");
   }
+  expect_well_formed_pages(root, min_pages);
 }
 
 TEST(Readme, EveryCommandShownRunsAndSucceeds) {
   const auto commands = readme_commands("./build/finforge ");
   ASSERT_GE(commands.size(), 15u);
-  run_in_scratch("readme", commands);
+  run_in_scratch("readme", commands, 50);  // 53 pages today
 }
 
 // The "From Python" section's commands, against the module built beside the binary (absent from the
@@ -94,7 +119,7 @@ TEST(Readme, EveryPythonCommandShownRunsAndSucceeds) {
   if (!std::filesystem::exists(module_dir / "finforge")) GTEST_SKIP() << "no Python module in this build";
   const auto commands = readme_commands("PYTHONPATH=$PWD/build/python /usr/bin/python3 ");
   ASSERT_GE(commands.size(), 3u);
-  run_in_scratch("readme_python", commands, module_dir);
+  run_in_scratch("readme_python", commands, 1, module_dir);
 }
 
 }  // namespace

@@ -7,3 +7,9 @@ foreach(reader design experiment pipeline checkpoint plan trial_csv database)
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(fuzz_${reader} PROPERTIES LABELS "fuzz" TIMEOUT 600)
 endforeach()
+# The judge: one value changed in a file finforge wrote must be refused or read differently, never ignored.
+foreach(reader design experiment plan)
+  add_test(NAME fuzz_judge_${reader} COMMAND fuzz_readers judge-${reader} ${CMAKE_CURRENT_SOURCE_DIR}/corpus 1000 7
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(fuzz_judge_${reader} PROPERTIES LABELS "fuzz" TIMEOUT 600)
+endforeach()

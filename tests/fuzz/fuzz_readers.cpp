@@ -9,6 +9,13 @@
 // inputs, accepted, refused, other exceptions (each is a finding), seconds. Exit 1 on any finding. A crash
 // (a signal) leaves the input in fuzz-crash-READER.txt in the working folder; an input over 20 s is a
 // hang and is kept the same way.
+//
+//   fuzz_readers judge-READER CORPUS_DIR INPUTS [SEED]     (READER: design, experiment, plan)
+//
+// The judge: each corpus file is first read and written back by finforge's own writer (what `evolve`,
+// `materials apply` and `trials plan` write), then one value of that file is changed (a number scaled,
+// a string or flag altered, a key renamed). A reader must refuse the mutant or read something else: a
+// mutant read back to the same file is a value silently ignored, and a finding.
 #include <fcntl.h>
 #include <signal.h>
 #include <unistd.h>
@@ -188,6 +195,89 @@ struct Readers {
   }
 };
 
+// The reader's interpretation of `text`, written back by finforge's own writer.
+std::string read_and_write_back(const std::string& reader, const std::string& text,
+                                const std::filesystem::path& corpus) {
+  const nlohmann::json doc = parse_json_text(text, reader);
+  if (reader == "design")
+    return design_to_json(design_from_json(doc, "design", &default_material_database())).dump();
+  if (reader == "experiment")
+    return experiment_to_json(experiment_from_json(doc, "experiment", shared_default_material_database(),
+                                                   (corpus / ".." / "design").string()))
+        .dump();
+  if (reader == "plan") return plan_to_json(plan_from_json(doc, "plan", &default_material_database())).dump();
+  throw std::invalid_argument("no judge for reader " + reader);
+}
+
+// Every leaf of `doc` (numbers, strings, booleans) as a JSON pointer.
+void leaves(const nlohmann::json& doc, const std::string& at, std::vector<std::string>& out) {
+  if (doc.is_object()) {
+    for (const auto& [k, v] : doc.items()) leaves(v, at + "/" + k, out);
+  } else if (doc.is_array()) {
+    for (std::size_t i = 0; i < doc.size(); ++i) leaves(doc[i], at + "/" + std::to_string(i), out);
+  } else if (!doc.is_null()) {
+    out.push_back(at);
+  }
+}
+
+// One changed value at `where` in `doc`: what was done, for the finding's message.
+std::string change_value(nlohmann::json& doc, const std::string& where, std::mt19937_64& rng) {
+  const nlohmann::json::json_pointer ptr(where);
+  nlohmann::json& v = doc[ptr];
+  if (rng() % 5 == 0 && ptr.parent_pointer() != nlohmann::json::json_pointer() &&
+      doc[ptr.parent_pointer()].is_object()) {  // rename the key: an unknown key must be refused
+    nlohmann::json& parent = doc[ptr.parent_pointer()];
+    const std::string key = ptr.back();
+    parent[key + "_x"] = v;
+    parent.erase(key);
+    return "key renamed to " + key + "_x";
+  }
+  if (v.is_boolean()) {
+    v = !v.get<bool>();
+  } else if (v.is_number_integer()) {
+    v = v.get<long long>() + (rng() % 2 == 0 ? 1 : -1);
+  } else if (v.is_number()) {
+    static const double kFactors[] = {1.5, 0.5, 1.01, -1.0, 3.0};
+    const double x = v.get<double>();
+    v = x == 0.0 ? 0.25 : x * kFactors[rng() % 5];
+  } else if (v.is_string()) {
+    v = v.get<std::string>() + "x";
+  }
+  return "value set to " + v.dump();
+}
+
+// The judge over one reader; returns the findings (mutants read back unchanged).
+int judge(const std::string& reader, const std::vector<std::string>& corpus, const std::filesystem::path& dir,
+          long inputs, std::uint64_t seed) {
+  std::vector<nlohmann::json> written;  // finforge's own files
+  for (const std::string& text : corpus)
+    written.push_back(nlohmann::json::parse(read_and_write_back(reader, text, dir)));
+  std::mt19937_64 rng(seed);
+  long refused = 0, changed = 0, ignored = 0;
+  for (long i = 0; i < inputs; ++i) {
+    const std::size_t c = rng() % written.size();
+    std::vector<std::string> paths;
+    leaves(written[c], "", paths);
+    nlohmann::json mutant = written[c];
+    const std::string where = paths[rng() % paths.size()];
+    const std::string what = change_value(mutant, where, rng);
+    try {
+      if (read_and_write_back(reader, mutant.dump(), dir) == written[c].dump()) {
+        if (++ignored <= 10)
+          std::cerr << "fuzz_readers: judge-" << reader << ": " << where << ": " << what
+                    << " was accepted and read back unchanged\n";
+      } else {
+        ++changed;
+      }
+    } catch (const InputError&) {
+      ++refused;
+    }
+  }
+  std::printf("judge %s: %ld mutants, %ld refused, %ld read differently, %ld ignored (findings)\n",
+              reader.c_str(), inputs, refused, changed, ignored);
+  return ignored == 0 ? 0 : 1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -195,7 +285,9 @@ int main(int argc, char** argv) {
     std::cerr << "usage: fuzz_readers READER CORPUS_DIR INPUTS [SEED]\n";
     return 2;
   }
-  const std::string reader = argv[1];
+  const std::string mode = argv[1];
+  const bool judging = mode.rfind("judge-", 0) == 0;
+  const std::string reader = judging ? mode.substr(6) : mode;
   const std::filesystem::path corpus_dir = std::filesystem::path(argv[2]) / reader;
   const long inputs = std::stol(argv[3]);
   const std::uint64_t seed = argc > 4 ? std::stoull(argv[4]) : 1;
@@ -208,6 +300,7 @@ int main(int argc, char** argv) {
     std::cerr << "fuzz_readers: no corpus in " << corpus_dir << '\n';
     return 2;
   }
+  if (judging) return judge(reader, corpus, corpus_dir, inputs, argc > 4 ? std::stoull(argv[4]) : 1);
   Readers readers(corpus_dir);
   if (reader == "trial_csv")
     readers.plan = plan_from_json(parse_json_text(read_all(corpus_dir / ".." / "plan.json"), "plan"), "plan",

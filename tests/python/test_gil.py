@@ -63,6 +63,30 @@ except KeyboardInterrupt:
     assert float(r.stdout.split()[-1]) < 20
 
 
+def test_ctrl_c_stops_a_match_running_on_worker_threads():
+    # A match simulates every grade on worker threads, where Python sees no signal: the main thread watches
+    # for it and the workers stop at their next interrupt check. Unstopped this is hours of C++.
+    import os
+    import subprocess
+    import sys
+
+    script = """
+import os, signal, threading, time, finforge
+design = {"fin": {"segments": 20}, "simulation": {"duration_s": 600, "time_step_ms": 2}}
+threading.Timer(1.0, lambda: os.kill(os.getpid(), signal.SIGINT)).start()
+t = time.monotonic()
+try:
+    finforge.materials.match(design=design, robust=True, threads=2)
+    print("finished")
+except KeyboardInterrupt:
+    print("interrupted after", time.monotonic() - t)
+"""
+    r = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=300, env=os.environ)
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.startswith("interrupted after"), r.stdout
+    assert float(r.stdout.split()[-1]) < 20
+
+
 def test_dicts_that_contain_themselves_or_nest_deeply_are_value_errors():
     import pytest
 
