@@ -34,6 +34,7 @@ const Material& printable_material(const MaterialDatabase& db, const std::string
   const Material& m = db.at(code, field);
   if (!m.printable_alone)
     throw InputError(field + ": '" + m.code + "' does not print on its own (expected a fin material)");
+  db.check_jettable(m, field);  // never a part the loaded printer cannot make
   return m;
 }
 
@@ -216,8 +217,7 @@ void export_graded_stl(const FinDesign& design, const ExportOptions& o, const Ma
     summary.bodies.push_back(describe(stem + "_" + code + ".stl", code, placed));
   }
   if (g.whole.tab) {
-    const std::string tab_code =
-        o.tab.material_code.empty() ? db.printer().default_tab_material : o.tab.material_code;
+    const std::string tab_code = tab_material(db, o).code;
     const TriangleMesh tab = translated(*g.whole.tab, dx, 0.0, 0.0);
     write_stl(stem + "_tab_" + tab_code + ".stl", tab, ascii);
     summary.bodies.push_back(describe(stem + "_tab_" + tab_code + ".stl", tab_code, tab));
@@ -228,6 +228,27 @@ void export_graded_stl(const FinDesign& design, const ExportOptions& o, const Ma
 }
 
 }  // namespace
+
+const Material& tab_material(const MaterialDatabase& db, const ExportOptions& o) {
+  if (!o.tab.material_code.empty()) {
+    const Material& m = db.at(o.tab.material_code, "--tab-material");
+    db.check_jettable(m, "--tab-material");  // an explicit tab is never silently swapped
+    return m;
+  }
+  const Material& preferred = db.at(db.printer().default_tab_material, "default_tab_material");
+  if (db.jettable(preferred)) return preferred;
+  // The profile's tab resin is not loaded: the stiffest loaded resin that prints on its own.
+  const Material* best = nullptr;
+  for (const std::string& code : db.printer().loaded_resins) {
+    const Material& m = db.at(code, "--resins");
+    if (m.printable_alone && m.modulus_pa && (!best || m.nominal_modulus_pa() > best->nominal_modulus_pa()))
+      best = &m;
+  }
+  if (best == nullptr)
+    throw InputError("--tab-material: none of the loaded resins (" + db.loaded_text() +
+                     ") prints on its own (expected a loaded rigid resin for the tab, or --no-tab)");
+  return *best;
+}
 
 std::vector<const Material*> blade_materials(const MaterialDatabase& db, const FinDesign& d,
                                              const std::string& fin) {
@@ -268,9 +289,7 @@ ExportSummary export_stl(const FinDesign& given, const ExportOptions& o, const M
 
 std::vector<std::vector<std::size_t>> split_into_jobs(const std::vector<FinDesign>& designs,
                                                       const ExportOptions& o, const MaterialDatabase& db) {
-  const std::string tab_code =
-      o.tab.material_code.empty() ? db.printer().default_tab_material : o.tab.material_code;
-  const Material& tab = db.at(tab_code, "--tab-material");
+  const Material& tab = tab_material(db, o);
   const auto loaded = static_cast<std::size_t>(db.printer().model_materials_loaded);
   // First fit, in design order: each fin joins the first job it fits in without exceeding the resins loaded.
   std::vector<std::vector<std::size_t>> jobs;
@@ -297,9 +316,7 @@ ExportSummary export_3mf(const std::vector<FinDesign>& designs, const ExportOpti
                          const MaterialDatabase& db, const std::string& path) {
   ExportSummary summary;
   if (designs.empty()) throw InputError("designs: none given (expected at least one design file)");
-  const std::string tab_code =
-      o.tab.material_code.empty() ? db.printer().default_tab_material : o.tab.material_code;
-  const Material& tab_material = db.at(tab_code, "--tab-material");
+  const Material& tab = tab_material(db, o);
   PrintJob job;
   std::set<std::string> used;
   auto use = [&](const Material& m) {
@@ -311,7 +328,7 @@ ExportSummary export_3mf(const std::vector<FinDesign>& designs, const ExportOpti
     blade_material(designs[i], db, fin);
     enforce(printability_problems(designs[i], o, db.printer()), o.force, fin, summary.warnings);
   }
-  check_resins(designs, tab_material, o, db);
+  check_resins(designs, tab, o, db);
   const std::vector<PlateSlot> slots = lay_out_plate(designs, o, db.printer());
   for (std::size_t i = 0; i < designs.size(); ++i) {
     const FinDesign& d = designs[i];
@@ -327,9 +344,9 @@ ExportSummary export_3mf(const std::vector<FinDesign>& designs, const ExportOpti
                               translated(g.bands[b].mesh, dx, slots[i].y_m, 0.0), m.code, name});
       }
       if (g.whole.tab) {
-        use(tab_material);
+        use(tab);
         job.bodies.push_back(
-            {name + " tab", translated(*g.whole.tab, dx, slots[i].y_m, 0.0), tab_material.code, name});
+            {name + " tab", translated(*g.whole.tab, dx, slots[i].y_m, 0.0), tab.code, name});
       }
     } else {
       const Material& blade = blade_material(sd, db, "");
@@ -338,9 +355,8 @@ ExportSummary export_3mf(const std::vector<FinDesign>& designs, const ExportOpti
       job.bodies.push_back(
           {name + " blade", translated(solids.blade, dx, slots[i].y_m, 0.0), blade.code, ""});
       if (solids.tab) {
-        use(tab_material);
-        job.bodies.push_back(
-            {name + " tab", translated(*solids.tab, dx, slots[i].y_m, 0.0), tab_material.code, ""});
+        use(tab);
+        job.bodies.push_back({name + " tab", translated(*solids.tab, dx, slots[i].y_m, 0.0), tab.code, ""});
       }
     }
     nlohmann::json doc = design_to_json(d);

@@ -38,6 +38,10 @@ struct ExportSummary {
   std::vector<std::string> bodies;    // "fin1 blade: FLX9885-DM, 2000 mm^3, 80 x 25 x 1 mm"
 };
 
+// The tab's material: the one named (an InputError if the loaded resins do not jet it), else the printer
+// profile's when loaded, else the stiffest loaded resin that prints on its own.
+const Material& tab_material(const MaterialDatabase& db, const ExportOptions& options);
+
 // Every material the blade is printed in: each band's for a graded fin, else the one bound material. An
 // InputError naming the field (after `fin`, "fin2 ") for a missing code or one that does not print alone.
 // Export, the pipeline and the report all ask this.

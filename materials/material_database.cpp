@@ -246,6 +246,11 @@ PrinterProfile read_printer(const nlohmann::json& document, const std::string& s
   value_of("model_materials_loaded", {{"value", &loaded}}, 1.0);
   p.model_materials_loaded = static_cast<int>(loaded);
   r.string("default_tab_material", p.default_tab_material);
+  if (const nlohmann::json* list = r.child("loaded_resins")) {  // checked against the materials later
+    if (!list->is_array() || !std::all_of(list->begin(), list->end(), [](auto& c) { return c.is_string(); }))
+      throw InputError(r.field("loaded_resins") + ": is not an array of base-resin codes");
+    for (const auto& c : *list) p.loaded_resins.push_back(c.get<std::string>());
+  }
   r.reject_unknown_keys();
   for (const auto& [name, v] : {std::pair{"tray_mm", p.tray_x_m * p.tray_y_m * p.tray_z_m},
                                 {"layer_thickness_um", p.layer_high_quality_m * p.layer_digital_material_m},
@@ -349,7 +354,7 @@ const Material& MaterialDatabase::at(const std::string& code, const std::string&
 std::vector<const Material*> MaterialDatabase::printable() const {
   std::vector<const Material*> out;
   for (const auto& m : materials_)
-    if (m.printable_alone && m.modulus_pa) out.push_back(&m);
+    if (m.printable_alone && m.modulus_pa && jettable(m)) out.push_back(&m);
   std::stable_sort(out.begin(), out.end(), [](const Material* a, const Material* b) {
     if (a->nominal_modulus_pa() != b->nominal_modulus_pa())
       return a->nominal_modulus_pa() < b->nominal_modulus_pa();
@@ -396,9 +401,14 @@ MaterialDatabase material_database_from_json(const nlohmann::json& materials,
         if (codes.count(code) == 0) throw InputError(field + ": '" + code + "' is not in the database");
         if (code == out[i].code) throw InputError(field + ": '" + code + "' is the material itself");
       }
+  const std::vector<std::string> loaded = profile.loaded_resins;
   MaterialDatabase db(std::move(out), std::move(profile));
   db.at(db.printer().default_tab_material, printer_source + ".default_tab_material");
   db.set_documents({{"materials", materials}, {"printer", printer}});
+  // The printer file's state is a default: with a materials file that lacks its resins (a lab's own
+  // catalogue) it is not applied, and --resins says the state in that catalogue's codes.
+  const bool known = std::all_of(loaded.begin(), loaded.end(), [&](const auto& c) { return db.find(c); });
+  if (!loaded.empty() && known) return db.with_loaded_resins(loaded, printer_source + ".loaded_resins", true);
   return db;
 }
 

@@ -84,6 +84,10 @@ struct PrinterProfile {
   double max_thickness_to_height = 0.1;  // above it the thin-plate stiffness formula fails
   int model_materials_loaded = 2;        // base materials jetted at once
   std::string default_tab_material = "RGD835";
+  // The printer's state: the base resins in its cartridges now (at most model_materials_loaded). Empty:
+  // not said, and every grade counts as printable (the database before printers had a state).
+  std::vector<std::string> loaded_resins;
+  bool loaded_by_default = false;  // the printer file's state: a pipeline's or experiment's replaces it
 };
 
 // What a fin reads of a printable material: its nominal values (the log-midpoint modulus, the mid
@@ -104,8 +108,30 @@ class MaterialDatabase : public MaterialCatalogue {
   const Material* find(const std::string& code) const;
   // Throws InputError naming `field`, the code and a few known codes.
   const Material& at(const std::string& code, const std::string& field = "material") const;
-  // Materials with a modulus that print alone, stiffest last (ties by code): what a fin can be made of.
+  // Materials with a modulus that print alone and that the loaded resins jet, stiffest last (ties by
+  // code): what a fin can be made of on this printer as it is loaded.
   std::vector<const Material*> printable() const;
+
+  // The printer's state (materials/printer_state.cpp). The same database with `resins` loaded: each a
+  // base resin of the database, none twice, at most model_materials_loaded; an InputError naming
+  // `field` otherwise. {"any"}: no state (cartridges changed between jobs; every grade offered, a plate
+  // split into jobs by the resins it needs).
+  MaterialDatabase with_loaded_resins(const std::vector<std::string>& resins, const std::string& field,
+                                      bool by_default = false) const;
+  // A pipeline's or experiment's "resins": replaces the printer file's state; one said by the caller
+  // (--resins, resins=) that differs is refused, naming `field`: the printer has one state.
+  MaterialDatabase with_file_resins(const std::vector<std::string>& resins, const std::string& field) const;
+  // Whether every resin slot of `material` is filled by a loaded resin (always, with no state given).
+  bool jettable(const Material& material) const;
+  // Empty when jettable, else "'CODE' needs A or B + C, and the printer has D + E loaded".
+  std::string unjettable_reason(const Material& material) const;
+  // An InputError naming `field` when `material` is not jettable: the resins it needs, those loaded.
+  void check_jettable(const Material& material, const std::string& field) const;
+  // The resin filling each slot of `material`: a loaded one where the slot allows it, else the data
+  // sheet's first choice.
+  std::vector<std::string> resins_for(const Material& material) const;
+  // "FLX930 + RGD835": the loaded resins for messages ("any resin" with no state given).
+  std::string loaded_text() const;
   // The documents it was read from, {"materials": ..., "printer": ...} (null for one built in code): what
   // an MPI worker is sent, so that every rank resolves codes in the same catalogue.
   const nlohmann::json& documents() const { return documents_; }

@@ -120,6 +120,7 @@ MatchReport rank_materials(const MaterialDatabase& db, double target_pa) {
     match.material = m;
     match.log_distance = log_modulus_distance(*m, target_pa);
     match.contains_target = match.log_distance == 0.0;
+    match.resins = db.resins_for(*m);
     report.matches.push_back(match);
   }
   const auto nominal_distance = [&](const MaterialMatch& m) {
@@ -220,11 +221,93 @@ void predict_speeds(const MaterialDatabase& db, const FinDesign& design, const M
   }
 }
 
+// The thicknesses a fin `height_m` high prints at on a 0.05 mm grid: from the printer's minimum feature
+// to 3 mm or the thin-plate limit, whichever is lower.
+std::vector<double> thickness_grid(const PrinterProfile& printer, double height_m) {
+  constexpr double kStep = 0.05e-3;
+  const double thickest = std::min(3e-3, printer.max_thickness_to_height * height_m);
+  std::vector<double> out;
+  for (long k = std::lround(std::ceil(printer.min_feature_m / kStep - 1e-9)); k * kStep <= thickest + 1e-12;
+       ++k)
+    out.push_back(static_cast<double>(k) * kStep);
+  return out;
+}
+
+// Each material's fastest grid thickness by nominal speed: every fourth grid point first (0.2 mm), then
+// the points within 0.15 mm of the best of those; ties go to the thickness nearer the design's.
+void choose_fastest_thicknesses(const FinDesign& design, const PrinterProfile& printer,
+                                const MatchOptions& options, MatchReport& report) {
+  const std::vector<double> grid = thickness_grid(printer, design.fin.height_m);
+  const std::size_t n = report.matches.size();
+  if (grid.empty() || n == 0) return;
+  std::vector<std::size_t> best(n, 0);
+  std::vector<double> best_speed(n, -1.0);
+  std::vector<std::vector<std::size_t>> picks(n);
+  const auto run = [&] {
+    std::vector<FinDesign> designs;
+    for (std::size_t i = 0; i < n; ++i)
+      for (const std::size_t k : picks[i])
+        designs.push_back(design_for(design, *report.matches[i].material,
+                                     {report.matches[i].material->nominal_modulus_pa(), grid[k]}));
+    const std::vector<SimulationResult> results = simulate_all(designs, options.threads, options.interrupt);
+    std::size_t j = 0;
+    for (std::size_t i = 0; i < n; ++i)
+      for (const std::size_t k : picks[i]) {
+        const SimulationResult& r = results[j++];
+        const double v = r.valid ? (options.steady_speed ? r.steady_speed_m_s : r.mean_speed_m_s) : 0.0;
+        const bool nearer =
+            std::abs(grid[k] - design.fin.thickness_m) < std::abs(grid[best[i]] - design.fin.thickness_m);
+        if (v > best_speed[i] || (v == best_speed[i] && nearer)) {
+          best_speed[i] = v;
+          best[i] = k;
+        }
+      }
+  };
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t k = 0; k < grid.size(); k += 4) picks[i].push_back(k);
+  run();
+  for (std::size_t i = 0; i < n; ++i) {
+    picks[i].clear();
+    for (std::size_t k = best[i] >= 3 ? best[i] - 3 : 0; k <= std::min(grid.size() - 1, best[i] + 3); ++k)
+      if (k % 4 != 0) picks[i].push_back(k);
+  }
+  run();
+  for (std::size_t i = 0; i < n; ++i) {
+    report.matches[i].printed_thickness_m = grid[best[i]];
+    report.matches[i].thickness_warning.clear();  // chosen by speed: no matched thickness was moved
+  }
+}
+
 }  // namespace
 
 void predict_matches(const MaterialDatabase& db, const FinDesign& design, const MatchOptions& options,
                      MatchReport& report) {
   rank_by_stiffness(db.printer(), design, report);
+  if (options.fastest) {
+    choose_fastest_thicknesses(design, db.printer(), options, report);
+    predict_speeds(db, design, options, report);
+    const auto nominal = [](const MaterialMatch& m) { return m.predicted ? m.predicted->nominal_cm_s : 0.0; };
+    // Robust: worst cases in 1 % bins (the simulator's agreement with an independent one), so that a
+    // worst case a hair better does not cost a tenth of the nominal speed; then the nominal speed.
+    const auto worst_bin = [&](const MaterialMatch& m) {
+      const double worst = m.predicted ? m.predicted->min_cm_s : 0.0;
+      return !options.robust ? 0.0 : worst > 0 ? std::floor(std::log(worst) / std::log(1.01)) : -1e300;
+    };
+    const auto moved = [&](const MaterialMatch& m) {
+      return std::abs(m.printed_thickness_m - design.fin.thickness_m);
+    };
+    std::stable_sort(report.matches.begin(), report.matches.end(), [&](const auto& a, const auto& b) {
+      if (worst_bin(a) != worst_bin(b)) return worst_bin(a) > worst_bin(b);
+      if (nominal(a) != nominal(b)) return nominal(a) > nominal(b);
+      if (moved(a) != moved(b)) return moved(a) < moved(b);
+      return a.material->code < b.material->code;
+    });
+    report.ranking =
+        options.robust
+            ? "worst-case predicted speed (1 % bins), then nominal, at the fastest printable thickness"
+            : "predicted speed at the fastest printable thickness";
+    return;
+  }
   predict_speeds(db, design, options, report);
   if (!options.robust) return;
   const auto worst = [](const MaterialMatch& m) { return m.predicted ? m.predicted->min_cm_s : 0.0; };
@@ -290,7 +373,8 @@ nlohmann::json match_report_to_json(const MatchReport& report) {
                        {"e_nominal_mpa", m.material->nominal_modulus_pa() / 1e6},
                        {"provenance", provenance_name(e.provenance)},
                        {"contains_target", m.contains_target},
-                       {"log_distance", m.log_distance}};
+                       {"log_distance", m.log_distance},
+                       {"resins", m.resins}};
     if (m.matched_thickness_m) {
       row["matched_thickness_mm"] = *m.matched_thickness_m * 1e3;
       row["printed_thickness_mm"] = m.printed_thickness_m * 1e3;

@@ -39,6 +39,7 @@ struct MaterialMatch {
   const Material* material = nullptr;
   bool contains_target = false;
   double log_distance = 0.0;
+  std::vector<std::string> resins;  // the resin in each slot, loaded ones first (the printer's state)
   // With a design:
   std::optional<double> matched_thickness_m;  // K-preserving thickness at the nominal modulus
   double printed_thickness_m = 0.0;           // the matched one brought into the printable range
@@ -58,6 +59,9 @@ struct MatchOptions {
   std::uint64_t seed = 1;     // for those draws
   int threads = 0;            // 0 = all cores; results do not depend on it
   bool steady_speed = false;  // the speed over the last cycles (what a tank trial times), not the mean
+  // Rank by predicted speed, each material at its fastest printable thickness (a 0.05 mm grid from the
+  // printer's minimum feature to 3 mm or the thin-plate limit), not at its stiffness-matched one.
+  bool fastest = false;
   // Passed to every simulation (SimulationOptions::interrupt): Python's Ctrl-C. Not owned; no effect on
   // the numbers.
   const std::function<void()>* interrupt = nullptr;

@@ -3,6 +3,7 @@
 #include <charconv>
 #include <iostream>
 
+#include "core/files.h"
 #include "core/units.h"
 #include "sim/design_io.h"
 
@@ -25,11 +26,29 @@ void add_design_flags(CLI::App& c, DesignFlags& f) {
 void add_database_flags(CLI::App& c, DatabaseFlags& f) {
   c.add_option("--database", f.materials_file, "materials JSON file [default: the embedded PolyJet set]");
   c.add_option("--printer", f.printer_file, "printer profile JSON file [default: the embedded Connex350]");
+  c.add_option(
+      "--resins", f.resins,
+      "the base resins loaded in the printer, e.g. FLX930,RGD835, or any (cartridges changed between jobs) "
+      "[default: the printer profile's, FLX930,RGD835]");
 }
 
 std::shared_ptr<const MaterialDatabase> load_database(const DatabaseFlags& f) {
   if (!f.given()) return shared_default_material_database();
-  return std::make_shared<const MaterialDatabase>(read_material_database(f.materials_file, f.printer_file));
+  const bool files = !f.materials_file.empty() || !f.printer_file.empty();
+  MaterialDatabase db =
+      files ? read_material_database(f.materials_file, f.printer_file) : default_material_database();
+  if (f.resins.empty()) return std::make_shared<const MaterialDatabase>(std::move(db));
+  std::vector<std::string> codes;
+  for (std::size_t start = 0;;) {
+    const std::size_t comma = f.resins.find(',', start);
+    codes.push_back(f.resins.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
+    if (codes.back().empty())
+      throw InputError("--resins: '" + clip_for_message(f.resins) +
+                       "' has an empty code (expected CODE,CODE or any)");
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return std::make_shared<const MaterialDatabase>(db.with_loaded_resins(codes, "--resins"));
 }
 
 namespace {

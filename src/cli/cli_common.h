@@ -22,9 +22,11 @@ void add_design_flags(CLI::App& command, DesignFlags& flags);
 
 // --database and --printer: the one materials catalogue a command uses, for every design, genome, match,
 // export and trial it touches. Empty: the embedded Connex350 set.
+// --resins: the printer's state, the base resins loaded (CODE,CODE); every command that chooses or checks
+// a material offers, chooses and exports only what they jet.
 struct DatabaseFlags {
-  std::string materials_file, printer_file;
-  bool given() const { return !materials_file.empty() || !printer_file.empty(); }
+  std::string materials_file, printer_file, resins;
+  bool given() const { return !materials_file.empty() || !printer_file.empty() || !resins.empty(); }
 };
 void add_database_flags(CLI::App& command, DatabaseFlags& flags);
 std::shared_ptr<const MaterialDatabase> load_database(const DatabaseFlags& flags);

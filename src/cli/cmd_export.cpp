@@ -17,7 +17,7 @@ struct ExportArgs {
   std::string format = "3mf";
   bool ascii = false, no_tab = false, force = false;
   std::string holes, tab_length = "10mm", tab_thickness = "3mm", tab_material, out;
-  std::string database_file, printer_file;
+  DatabaseFlags database;
 };
 
 int run_export(const ExportArgs& a) {
@@ -28,7 +28,7 @@ int run_export(const ExportArgs& a) {
   if (a.format == "stl" && a.design_files.size() > 1)
     throw InputError("designs: " + std::to_string(a.design_files.size()) +
                      " given with --format stl (expected one; several make a plate with --format 3mf)");
-  const MaterialDatabase db = read_material_database(a.database_file, a.printer_file);
+  const MaterialDatabase db = *load_database(a.database);
   ExportOptions options;
   options.force = a.force;
   options.tab.enabled = !a.no_tab;
@@ -71,8 +71,7 @@ void register_export(CLI::App& app, int& status) {
   c->add_option("--tab-material", a->tab_material, "tab material code [default: the printer's, RGD835]");
   c->add_option("--out", a->out, "file to write [default: DESIGN.stl or DESIGN.3mf here]");
   c->add_flag("--force", a->force, "write despite printability violations (each is still warned about)");
-  c->add_option("--database", a->database_file, "materials JSON file [default: embedded]");
-  c->add_option("--printer", a->printer_file, "printer profile JSON file [default: embedded Connex350]");
+  add_database_flags(*c, a->database);
   c->footer("Exit status: 0 written, 2 bad input or a printability violation (nothing written).");
   c->callback([a, &status] { status = guarded([&] { return run_export(*a); }); });
 }

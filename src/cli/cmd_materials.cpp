@@ -6,6 +6,7 @@
 
 #include "cli/cli_common.h"
 #include "cli/commands.h"
+#include "core/files.h"
 #include "core/json_reader.h"
 #include "core/units.h"
 #include "materials/material_match.h"
@@ -15,7 +16,7 @@ namespace finforge::cli {
 namespace {
 
 struct MaterialsArgs {
-  std::string database_file, printer_file;
+  DatabaseFlags database;
   bool json = false;
   std::string code;  // show
   // match
@@ -24,13 +25,14 @@ struct MaterialsArgs {
   int top = 5;
   MatchOptions match;
   std::string seed = "1";
+  std::string rank = "stiffness";
   // apply
   std::string material, out;
   bool keep_stiffness = false;
 };
 
 MaterialDatabase load(const MaterialsArgs& a) {
-  return read_material_database(a.database_file, a.printer_file);
+  return *load_database(a.database);
 }
 
 std::string range_text(const PropertyRange& r, double scale, int precision = 4) {
@@ -122,12 +124,18 @@ int run_match(MaterialsArgs a) {
                      " (expected 0 .. 1000, and only with --robust)");
   if (a.match.robust && !design)
     throw InputError("--robust: given without --design (expected a design to simulate)");
+  if (a.rank != "stiffness" && a.rank != "speed")
+    throw InputError("--rank: '" + clip_for_message(a.rank) + "' is not known (expected stiffness or speed)");
+  if (a.rank == "speed" && !design)
+    throw InputError("--rank: speed given without --design (expected a design to simulate)");
   a.match.seed = static_cast<std::uint64_t>(parse_integer(a.seed, "--seed"));
   MatchReport report = rank_materials(db, target);
   if (design) {
     FinDesign at_target = *design;
     at_target.fin.material.youngs_modulus_pa = target;
-    predict_matches(db, at_target, a.match, report);
+    MatchOptions options = a.match;
+    options.fastest = a.rank == "speed";
+    predict_matches(db, at_target, options, report);
   }
   if (report.matches.size() > static_cast<std::size_t>(a.top)) report.matches.resize(a.top);
   if (a.json) {
@@ -182,8 +190,7 @@ void register_materials(CLI::App& app, int& status) {
   auto a = std::make_shared<MaterialsArgs>();
   CLI::App* c = app.add_subcommand("materials", "The PolyJet materials database: list, show, match, apply.");
   c->require_subcommand(1);
-  c->add_option("--database", a->database_file, "materials JSON file [default: the embedded Connex350 set]");
-  c->add_option("--printer", a->printer_file, "printer profile JSON file [default: the embedded Connex350]");
+  add_database_flags(*c, a->database);
 
   CLI::App* list =
       c->add_subcommand("list", "Every material: code, name, family, modulus range, provenance.");
@@ -204,6 +211,9 @@ void register_materials(CLI::App& app, int& status) {
   match->add_option("--samples", a->match.samples, "robust: extra random draws per material [default: 0]");
   match->add_option("--seed", a->seed, "seed of those draws [default: 1]");
   match->add_option("--threads", a->match.threads, "worker threads [default: all cores]");
+  match->add_option("--rank", a->rank,
+                    "stiffness: the K-matched thickness, nearest stiffness first; speed: each material at "
+                    "its fastest printable thickness, fastest first (needs --design) [default: stiffness]");
   match->add_flag("--json", a->json, "print JSON: target_modulus_mpa and matches");
   match->callback([a, &status] { status = guarded([&] { return run_match(*a); }); });
 

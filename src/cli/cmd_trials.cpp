@@ -31,7 +31,7 @@ struct TrialsArgs {
   bool no_calibration = false, fit_thrust = false, open = false;
   std::string coefficients = "drag";
   // next
-  std::string calibrated_file, resins, thicknesses;
+  std::string calibrated_file, thicknesses;
   std::vector<std::string> candidate_files;
   int fins = 3;
   bool random = false;
@@ -176,7 +176,6 @@ std::vector<std::string> split_list(const std::string& text) {
 NextOptions next_options(const TrialsArgs& a) {
   NextOptions o;
   o.fins = a.fins;
-  o.resins = split_list(a.resins);
   for (const auto& t : split_list(a.thicknesses))
     o.thicknesses_m.push_back(parse_quantity(t, Dimension::kLength, "--thicknesses"));
   o.replicates = parse_integer(a.replicates, "--replicates");
@@ -333,8 +332,6 @@ void register_trials(CLI::App& app, int& status) {
   next->add_option(
       "--candidates", a->candidate_files,
       "design files to choose from [default: every material of the resin pair at each thickness]");
-  next->add_option("--resins", a->resins,
-                   "the loaded resin pair, A,B [default: the calibrated fin's and the tab's]");
   next->add_option("--thicknesses", a->thicknesses,
                    "candidate thicknesses, e.g. 1mm,1.5mm,2mm [default: those]");
   next->add_option("--replicates", a->replicates, "trials per picked fin [default: 5]");

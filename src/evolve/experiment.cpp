@@ -35,6 +35,7 @@ std::vector<FinMaterial> printable_choices(const MaterialDatabase& db, const std
     if (!m.printable_alone)
       throw InputError(field + "[" + std::to_string(i) + "]: '" + m.code +
                        "' does not print on its own (expected a fin material)");
+    db.check_jettable(m, field + "[" + std::to_string(i) + "]");  // named, it is never dropped silently
   }
   return out;
 }
@@ -136,23 +137,16 @@ void read_printable(JsonObjectReader& r, ExperimentDef& e) {
     for (const auto& c : *list) codes.push_back(c.get<std::string>());
     if (!e.printable) throw InputError(r.field("materials") + ": given without \"printable\": true");
   }
-  if (e.printable) e.materials = printable_choices(*e.database, codes, r.field("materials"));
   if (const nlohmann::json* list = r.child("resins")) {
     if (!list->is_array() || !std::all_of(list->begin(), list->end(), [](auto& c) { return c.is_string(); }))
       throw InputError(r.field("resins") + ": is not an array of two base-resin codes");
     for (const auto& c : *list) e.resins.push_back(c.get<std::string>());
+    // The experiment's printer state: its genes choose only what those resins jet.
+    e.database =
+        std::make_shared<const MaterialDatabase>(e.database->with_file_resins(e.resins, r.field("resins")));
     e.band_materials = resin_pair_materials(*e.database, e.resins, r.field("resins"));
-    // A printable genome with the printer's loaded pair: only the materials that pair prints.
-    if (e.printable) {
-      std::erase_if(e.materials, [&](const FinMaterial& m) {
-        return std::none_of(e.band_materials.begin(), e.band_materials.end(),
-                            [&](const FinMaterial& b) { return b.code == m.code; });
-      });
-      if (e.materials.empty())
-        throw InputError(r.field("materials") + ": none of them prints from " + e.resins[0] + " and " +
-                         e.resins[1] + " (expected materials of the loaded resins)");
-    }
   }
+  if (e.printable) e.materials = printable_choices(*e.database, codes, r.field("materials"));
   for (std::size_t i = 0; i < e.genes.size(); ++i) {
     GeneDef& g = e.genes[i];
     const bool band_material = g.name.rfind("band_", 0) == 0 && g.name.find("_material") != std::string::npos;

@@ -174,7 +174,8 @@ void stage_match(const PipelineDef& p, const fs::path& dir, std::vector<std::str
   options.threads = p.threads;
   predict_matches(db, best, options, report);
   if (!report.warning.empty()) warnings.push_back("match: " + report.warning);
-  // The first in the ranking that prints at its stiffness-matched thickness, else the first.
+  // The first in the ranking that prints at its stiffness-matched thickness, else the first (ranked by
+  // speed, every match prints at its own fastest thickness: the first).
   const auto chosen = std::find_if(report.matches.begin(), report.matches.end(),
                                    [](const MaterialMatch& m) { return m.thickness_warning.empty(); });
   const MaterialMatch& pick = chosen != report.matches.end() ? *chosen : report.matches.front();
@@ -185,8 +186,10 @@ void stage_match(const PipelineDef& p, const fs::path& dir, std::vector<std::str
   std::ostringstream d;
   d << "Evolved fin (" << str(best.fin.material.youngs_modulus_pa / 1e9) << " GPa at "
     << str(best.fin.thickness_m * 1e3) << " mm) bound to " << pick.material->code << " ("
-    << pick.material->name << ") at " << str(pick.printed_thickness_m * 1e3)
-    << " mm, the thickness that keeps its stiffness K = E d h^3/(12 l)"
+    << pick.material->name << ") at " << str(pick.printed_thickness_m * 1e3) << " mm, "
+    << (options.fastest
+            ? "the fastest printable fin the simulator predicts on a printer loaded with " + db.loaded_text()
+            : std::string("the thickness that keeps its stiffness K = E d h^3/(12 l)"))
     << (pick.thickness_warning.empty() ? "" : " as near as the printer allows") << ".";
   printable.description = d.str();
   if (report.matches.size() > static_cast<std::size_t>(p.match_top)) report.matches.resize(p.match_top);
@@ -201,8 +204,7 @@ void stage_match(const PipelineDef& p, const fs::path& dir, std::vector<std::str
 // blade is already mixed from (so that fin and tab share the printer's loaded resins).
 std::string tab_material_for(const MaterialDatabase& db, const FinDesign& printable, const ExportOptions& o,
                              std::vector<std::string>& warnings) {
-  const std::string configured =
-      o.tab.material_code.empty() ? db.printer().default_tab_material : o.tab.material_code;
+  const std::string configured = tab_material(db, o).code;  // one the loaded resins jet
   const std::vector<const Material*> blade = blade_materials(db, printable);
   const auto with = [&](const Material* extra) {
     std::vector<const Material*> all = blade;

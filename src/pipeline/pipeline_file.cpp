@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "core/files.h"
 #include "core/json_reader.h"
 #include "pipeline/number_text.h"
 #include "pipeline/pipeline.h"
@@ -25,6 +26,20 @@ std::string str(double v) {
 }  // namespace
 
 namespace {
+
+// "resins": the printer's state for the whole pipeline, over the printer file's (a different --resins is
+// refused).
+std::shared_ptr<const MaterialDatabase> read_resins_key(JsonObjectReader& r,
+                                                        std::shared_ptr<const MaterialDatabase> db) {
+  const nlohmann::json* list = r.child("resins");
+  if (list == nullptr) return db;
+  if (!list->is_array() || !std::all_of(list->begin(), list->end(), [](auto& c) { return c.is_string(); }))
+    throw InputError(r.field("resins") +
+                     ": is not an array of base-resin codes (expected [\"FLX930\", \"RGD835\"])");
+  std::vector<std::string> codes;
+  for (const auto& c : *list) codes.push_back(c.get<std::string>());
+  return std::make_shared<const MaterialDatabase>(db->with_file_resins(codes, r.field("resins")));
+}
 
 // "database": {"materials_file", "printer_file"} (relative to the pipeline file; either may be left out
 // for the embedded one); absent, the database the caller handed in.
@@ -79,6 +94,7 @@ PipelineDef pipeline_from_json(const nlohmann::json& doc, const std::string& sou
   JsonObjectReader r(doc, source);
   r.string("description", p.description);
   p.database = read_database_key(r, base_dir, std::move(database));
+  p.database = read_resins_key(r, std::move(p.database));
   const nlohmann::json* experiment = r.child("experiment");
   std::string experiment_file;
   r.string("experiment_file", experiment_file);
@@ -98,6 +114,12 @@ PipelineDef pipeline_from_json(const nlohmann::json& doc, const std::string& sou
     long long seed = 1;
     if (mr.integer("seed", seed)) p.match.seed = static_cast<std::uint64_t>(std::max(0LL, seed));
     mr.integer("top", p.match_top);
+    std::string rank = "stiffness";
+    mr.string("rank", rank);
+    if (rank != "stiffness" && rank != "speed")
+      throw InputError(mr.field("rank") + ": '" + clip_for_message(rank) +
+                       "' is not known (expected stiffness or speed)");
+    p.match.fastest = rank == "speed";
     mr.reject_unknown_keys();
     if (p.match_top < 1)
       throw InputError(mr.field("top") + ": " + std::to_string(p.match_top) + " (expected >= 1)");

@@ -155,8 +155,9 @@ StageOutputs read_stage_outputs(const fs::path& dir, const MaterialCatalogue& db
 
 struct ReportFigures {
   std::string fin_svg, beat_svg;
-  std::string stiffness_svg;  // graded fins: EI(s) along the chord
-  SimulationResult run;       // the printable design's simulation the tail-beat frames come from
+  std::string stiffness_svg;        // graded fins: EI(s) along the chord
+  SimulationResult run;             // the printable design's simulation the tail-beat frames come from
+  double evolved_speed_cm_s = 0.0;  // the evolved design's mean speed, for what printing costs
 };
 
 // EI(s) = E'(s) d(s) h(s)^3 / 12 along the chord, one series per band.
@@ -190,7 +191,7 @@ std::string stiffness_profile_svg(const FinDef& fin) {
 }
 
 // The fin drawn from the exported 3MF and its motion over a tail-beat; both also written to DIR/report/.
-ReportFigures make_figures(const fs::path& dir, const FinDesign& printable) {
+ReportFigures make_figures(const fs::path& dir, const FinDesign& printable, const FinDesign& evolved) {
   ReportFigures f;
   // The fin as exported: the 3MF read back, each body in its material's display colour.
   const ReadThreeMf fin3mf = read_3mf((dir / "export" / "fin.3mf").string());
@@ -208,6 +209,8 @@ ReportFigures make_figures(const fs::path& dir, const FinDesign& printable) {
   f.run = simulate(make_model(printable), options);
   f.beat_svg = render_tail_beat_svg(recorder.frames(), printable, 10,
                                     "Fin motion over the last tail-beat (printable design)");
+  const SimulationResult evolved_run = simulate(make_model(evolved));
+  f.evolved_speed_cm_s = evolved_run.valid ? evolved_run.mean_speed_m_s * 100.0 : 0.0;
   fs::create_directories(dir / "report");
   if (!printable.fin.bands.empty() || !printable.fin.span_profile.empty() ||
       printable.fin.tip_thickness_m > 0) {
@@ -254,11 +257,23 @@ void write_head_and_evolution(std::ostream& o, const PipelineDef& p, const Stage
     << xml_escape(experiment_to_json(p.experiment).dump(2)) << "</pre></details>\n";
 }
 
-void write_designs(std::ostream& o, const StageOutputs& s) {
+void write_designs(std::ostream& o, const StageOutputs& s, const ReportFigures& f) {
   o << "<h2>2. Best design and its printable form</h2>\n<table><tr><th></th><th>evolved</th></tr>"
     << design_rows(s.best)
     << "</table>\n<table><tr><th></th><th>printable (match/printable_design.json)</th></tr>"
     << design_rows(s.printable) << "</table>\n<p>" << xml_escape(s.printable.description) << "</p>\n";
+  // What printing costs, both by the same simulator (mean speed from rest, as the evolution scored it).
+  const double evolved = f.evolved_speed_cm_s, printed = f.run.valid ? f.run.mean_speed_m_s * 100.0 : 0.0;
+  if (!(evolved > 0)) return;
+  const double change = 100.0 * (printed / evolved - 1.0);
+  o << "<p>What printing costs: the evolved fin is predicted to swim <b>" << num(evolved)
+    << " cm/s</b>, the printable one <b>" << num(printed) << " cm/s</b> (" << (change >= 0 ? "+" : "")
+    << num(change, 3) << " %).";
+  if (change < -1.0)
+    o << " The catalogue has no grade between Shore A95 and Shore D76 (roughly 40 to 900 MPa): a stiffness "
+         "between them is printed as a thicker, heavier plate of a softer grade or a thinner one of a "
+         "stiffer grade, and each moves the fin away from the evolved one.";
+  o << "</p>\n";
 }
 
 void write_graded_bands(std::ostream& o, const StageOutputs& s, const ReportFigures& f) {
@@ -342,10 +357,10 @@ std::string write_pipeline_report(const PipelineDef& p, const std::string& dir_t
                                   const nlohmann::json& state, int /*threads*/) {
   const fs::path dir(dir_text);
   const StageOutputs outputs = read_stage_outputs(dir, *p.database);
-  const ReportFigures figures = make_figures(dir, outputs.printable);
+  const ReportFigures figures = make_figures(dir, outputs.printable, outputs.best);
   std::ostringstream o;
   write_head_and_evolution(o, p, outputs, dir);
-  write_designs(o, outputs);
+  write_designs(o, outputs, figures);
   write_matches(o, outputs, figures);
   write_fin_and_motion(o, outputs, figures);
   write_plan(o, outputs);

@@ -75,22 +75,33 @@ void bind_materials(py::module_& parent) {
   m.def(
       "match",
       [](const py::object& modulus_gpa, const py::object& design, int top, bool robust, int samples,
-         std::uint64_t seed, int threads, const py::object& database, const py::object& printer) {
+         std::uint64_t seed, int threads, const std::string& rank, const std::vector<std::string>& resins,
+         const py::object& database, const py::object& printer) {
         MatchOptions o;
         o.robust = robust;
         o.samples = samples;
         o.seed = seed;
         o.threads = threads;
-        return match(modulus_gpa, design, top, o, load_database(database, printer));
+        if (rank != "stiffness" && rank != "speed")
+          throw InputError("rank: '" + rank + "' is not known (expected stiffness or speed)");
+        o.fastest = rank == "speed";
+        if (o.fastest && design.is_none()) throw InputError("rank: speed given without design");
+        std::shared_ptr<const MaterialDatabase> db = load_database(database, printer);
+        if (!resins.empty())
+          db = std::make_shared<const MaterialDatabase>(db->with_loaded_resins(resins, "resins"));
+        return match(modulus_gpa, design, top, o, db);
       },
       py::kw_only(), py::arg("modulus_gpa") = py::none(), py::arg("design") = py::none(), py::arg("top") = 5,
       py::arg("robust") = false, py::arg("samples") = 0, py::arg("seed") = 1, py::arg("threads") = 0,
+      py::arg("rank") = "stiffness", py::arg("resins") = std::vector<std::string>{},
       py::arg("database") = py::none(), py::arg("printer") = py::none(),
       R"(Rank printable materials against a modulus (GPa; default: the design's), as `materials match --json`.
 
 With a design, each match also has its K-matched printed thickness and the predicted speed range
 (cm/s) over the material's modulus range; robust=True also varies the thickness by the printer's
-error and ranks by the worst case (samples extra seeded draws per material, 0 .. 1000).)");
+error and ranks by the worst case (samples extra seeded draws per material, 0 .. 1000). rank="speed"
+puts each material at its fastest printable thickness and ranks by predicted speed; resins=[...] is
+the printer's state (the CLI's --resins): only the grades those resins jet are offered.)");
   m.def(
       "apply",
       [](const py::object& design, const std::string& material, bool keep_stiffness,

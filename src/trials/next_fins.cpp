@@ -21,12 +21,14 @@ namespace finforge {
 namespace {
 
 std::vector<std::string> resin_pair(const MaterialDatabase& db, const FinDesign& d, const NextOptions& o) {
-  if (!o.resins.empty()) {
-    if (o.resins.size() != 2)
-      throw InputError("--resins: " + std::to_string(o.resins.size()) +
+  // The printer's state (--resins) unless the caller names a pair.
+  const std::vector<std::string>& given = o.resins.empty() ? db.printer().loaded_resins : o.resins;
+  if (!given.empty()) {
+    if (given.size() != 2)
+      throw InputError("--resins: " + std::to_string(given.size()) +
                        " given (expected two base resins, A,B)");
-    for (const auto& r : o.resins) db.at(r, "--resins");
-    std::vector<std::string> pair = o.resins;
+    for (const auto& r : given) db.at(r, "--resins");
+    std::vector<std::string> pair = given;
     std::sort(pair.begin(), pair.end());
     return pair;
   }

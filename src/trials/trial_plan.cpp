@@ -140,6 +140,13 @@ TrialPlan make_trial_plan(const std::vector<std::string>& files, const TrialPlan
     MatchOptions options;
     options.threads = def.threads;
     options.steady_speed = true;
+    // A fin the loaded printer cannot make is planned, with a word: it needs a cartridge change.
+    std::set<std::string> codes{fin.design.fin.material.code};
+    for (const FinBand& b : fin.design.fin.bands) codes.insert(b.material.code);
+    for (const std::string& code : codes)
+      if (const Material* m = code.empty() ? nullptr : db.find(code); m && !db.unjettable_reason(*m).empty())
+        plan.warnings.push_back(fin.id + ": " + db.unjettable_reason(*m) +
+                                ": print it after a cartridge change (or plan with --resins)");
     if (!fin.design.fin.material.code.empty()) {
       fin.material_name = db.at(fin.design.fin.material.code, f + ": fin.material").name;
       const SpeedRange r = predict_speed_range(db, fin.design, options);

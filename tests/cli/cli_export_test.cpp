@@ -28,7 +28,9 @@ TEST(CliExport, PlateOfSeveralDesignsIsOne3mf) {
   const auto dir = scratch_dir("cli_plate");
   const auto a = bound_design(dir, "a.json", nlohmann::json::object());
   const auto b = bound_design(dir, "b.json", {{"material", "FLX980"}, {"length_cm", 12.0}});
-  const auto r = run_finforge("export " + a + " " + b + " --format 3mf --holes 2x2mm@10mm --out " +
+  // TangoBlackPlus FLX980 and VeroWhitePlus loaded, as the paper's printer was.
+  const auto r = run_finforge("export " + a + " " + b +
+                              " --format 3mf --resins FLX980,RGD835 --holes 2x2mm@10mm --out " +
                               (dir / "plate.3mf").string());
   ASSERT_EQ(r.status, 0) << r.err;
   for (const char* s : {"fin1 blade: FLX9885-DM", "fin1 tab: RGD835", "fin2 blade: FLX980", "fin2 tab"})

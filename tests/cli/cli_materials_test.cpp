@@ -48,10 +48,14 @@ TEST(CliMaterials, MatchWithADesignPredictsSpeedsAndThickness) {
 }
 
 TEST(CliMaterials, FarTargetStillAnswersWithAWarning) {
+  // The stiffest the loaded FLX930 + RGD835 jet is VeroWhitePlus; over every grade, RGD525.
   const auto r = run_finforge("materials match --modulus 50GPa --top 1");
   EXPECT_EQ(r.status, 0);
-  EXPECT_NE(r.out.find("RGD525"), std::string::npos);
+  EXPECT_NE(r.out.find("RGD835"), std::string::npos) << r.out;
   EXPECT_NE(r.err.find("warning: no material's range contains"), std::string::npos) << r.err;
+  const auto any = run_finforge("materials --resins any match --modulus 50GPa --top 1");
+  EXPECT_EQ(any.status, 0);
+  EXPECT_NE(any.out.find("RGD525"), std::string::npos) << any.out;
 }
 
 TEST(CliMaterials, ApplyWritesADesignThatSimulates) {
@@ -105,6 +109,53 @@ INSTANTIATE_TEST_SUITE_P(
         BadMaterialsInput{"materials apply " FINFORGE_SOURCE_DIR
                           "/examples/printed_fin.json --material RGD835 --keep-stiffness --out DIR/out.json",
                           "below the printer's minimum feature"}));
+
+// The printer's state: --resins offers, chooses and exports only what the loaded resins jet.
+TEST(CliMaterials, ResinsOfferOnlyJettableGradesAndRefuseBadStates) {
+  const auto r = run_finforge("materials --resins FLX930,RGD835 match --modulus 13MPa --top 200 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto matches = nlohmann::json::parse(r.out)["matches"];
+  ASSERT_GE(matches.size(), 10u);
+  for (const auto& m : matches) {
+    const std::string code = m["code"];
+    // Tango + VeroWhitePlus grades, TangoPlus and VeroWhitePlus: never RGD525, RGD515/535 or VeroClear
+    // blends.
+    EXPECT_TRUE(code.rfind("FLX98", 0) == 0 || code.rfind("RGD84", 0) == 0 || code.rfind("RGD85", 0) == 0 ||
+                code == "FLX930" || code == "RGD835")
+        << code;
+  }
+  const auto one = run_finforge("materials --resins RGD835 match --modulus 2GPa --top 200 --json");
+  ASSERT_EQ(one.status, 0) << one.err;
+  ASSERT_EQ(nlohmann::json::parse(one.out)["matches"].size(), 1u);  // a single-material printer
+  EXPECT_ONE_LINE_ERROR(run_finforge("materials --resins NOPE,RGD835 match --modulus 1GPa"),
+                        "--resins[0]: 'NOPE' is not in the materials database");
+  EXPECT_ONE_LINE_ERROR(run_finforge("materials --resins FLX930,RGD835,RGD525 match --modulus 1GPa"),
+                        "--resins: 3 resins (expected 1 .. 2");
+  EXPECT_ONE_LINE_ERROR(run_finforge("materials --resins FLX930,FLX9895-DM match --modulus 1GPa"),
+                        "is a digital material");
+  EXPECT_ONE_LINE_ERROR(run_finforge("materials --resins FLX930, match --modulus 1GPa"), "has an empty code");
+}
+
+TEST(CliMaterials, ExportRefusesWhatTheLoadedResinsCannotJet) {
+  const auto dir = scratch_dir("cli_resins_export");
+  const auto design = (dir / "fin.json").string();
+  std::ofstream(design) << R"({"fin": {"material": "FLX9540-DM", "thickness_mm": 1.5}})";
+  const auto out = (dir / "fin.3mf").string();
+  const auto blade = run_finforge("export " + design + " --resins FLX930,RGD835 --out " + out);
+  EXPECT_ONE_LINE_ERROR(blade,
+                        "'FLX9540-DM' needs FLX980 or FLX930 + RGD525, and the printer has FLX930 + RGD835");
+  EXPECT_FALSE(std::filesystem::exists(out));
+  const auto other_pair = run_finforge("export " + design + " --resins FLX930,RGD525 --out " + out);
+  EXPECT_EQ(other_pair.status, 0) << other_pair.err;
+  EXPECT_ONE_LINE_ERROR(
+      run_finforge("export " + design + " --resins FLX930,RGD525 --tab-material RGD835 --out " +
+                   (dir / "tab.3mf").string()),
+      "--tab-material: 'RGD835' needs RGD835");
+  // No tab resin named and the profile's RGD835 not loaded: the stiffest loaded resin, RGD525.
+  EXPECT_NE(other_pair.out.find("tab"), std::string::npos) << other_pair.out;
+  EXPECT_NE(other_pair.out.find("RGD525"), std::string::npos) << other_pair.out;
+  EXPECT_EQ(other_pair.out.find("RGD835"), std::string::npos) << other_pair.out;
+}
 
 }  // namespace
 }  // namespace finforge

@@ -48,7 +48,8 @@ TEST(Printability, ViolationsAreErrorsUnlessForcedAndNothingIsWritten) {
 // The Connex350 jets two resins at once: a plate that needs three is refused before anything is
 // written, with the resins and a split into jobs that each print.
 TEST(ResinRule, APlateNeedingThreeResinsIsRefusedWithASplitIntoJobs) {
-  const MaterialDatabase& db = default_material_database();
+  // No printer state (cartridges changed between jobs): the resin rule splits a plate into jobs.
+  const MaterialDatabase db = default_material_database().with_loaded_resins({"any"}, "resins");
   const auto dir = scratch_dir("resins");
   const std::string path = (dir / "plate.3mf").string();
   ExportOptions o;  // tab in VeroWhitePlus RGD835
@@ -83,6 +84,17 @@ TEST(ResinRule, APlateNeedingThreeResinsIsRefusedWithASplitIntoJobs) {
   }
   o.tab.material_code = "RGD525";
   EXPECT_NO_THROW(export_3mf({printed_fin("FLX9585-DM")}, o, db, path));
+  // The profile's state, FLX930 + RGD835 loaded: the VeroClear blend is refused before any job is planned.
+  try {
+    export_3mf(three, ExportOptions{}, default_material_database(), (dir / "loaded.3mf").string());
+    ADD_FAILURE() << "a blend of an unloaded resin accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(
+        std::string(e.what()).find("design 2: fin.material: 'RGD8710-DM' needs RGD810 + FLX930 or FLX980"),
+        std::string::npos)
+        << e.what();
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir / "loaded.3mf"));
 }
 
 TEST(Determinism, TheSameDesignExportsToTheSameBytes) {

@@ -106,7 +106,11 @@ TEST(GradedExport, BandsOfTwoResinPairsAreRefusedNamingTheResins) {
     export_3mf({mixed}, ExportOptions{}, default_material_database(), (dir / "fin.3mf").string());
     FAIL() << "expected an InputError";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("3 resins"), std::string::npos) << e.what();
+    // The printer has FLX930 + RGD835 loaded: the band needs RGD525, and the message says so.
+    EXPECT_NE(
+        std::string(e.what()).find("fin.bands[2].material: 'FLX9595-DM' needs FLX980 or FLX930 + RGD525"),
+        std::string::npos)
+        << e.what();
   }
   EXPECT_TRUE(std::filesystem::is_empty(dir));
   FinDesign unknown = graded_fin();
@@ -123,8 +127,9 @@ TEST(GradedExport, APlateOfGradedFinsFromTwoResinPairsSplitsIntoJobs) {
   FinDesign other = graded_fin();
   for (auto& b : other.fin.bands) b.material.code = "FLX9585-DM";  // Tango + RGD525
   other.fin.bands[0].material.code = "FLX9595-DM";
-  const auto jobs =
-      split_into_jobs({graded_fin(), other, graded_fin()}, ExportOptions{}, default_material_database());
+  // Cartridges changed between jobs (no printer state): the plate splits by resin pair.
+  const MaterialDatabase any = default_material_database().with_loaded_resins({"any"}, "resins");
+  const auto jobs = split_into_jobs({graded_fin(), other, graded_fin()}, ExportOptions{}, any);
   EXPECT_EQ(jobs, (std::vector<std::vector<std::size_t>>{{0, 2}, {1}}));
 }
 

@@ -93,7 +93,8 @@ TEST(ThreeMfFile, ReadsBackWithUnitsMaterialsObjectsAndMetadata) {
 }
 
 TEST(ThreeMfFile, PlateLaysEveryFinOnTheTrayWithoutOverlap) {
-  const MaterialDatabase& db = default_material_database();
+  // The paper's six fins, on a printer loaded as the paper's was: TangoBlackPlus and VeroWhitePlus.
+  const MaterialDatabase db = default_material_database().with_loaded_resins({"FLX980", "RGD835"}, "resins");
   std::vector<FinDesign> set;
   for (const char* code : {"FLX980", "FLX9850-DM", "FLX9870-DM", "FLX9885-DM", "RGD8530-DM", "RGD835"}) {
     FinDesign d = printed_fin(code);

@@ -87,6 +87,7 @@ TEST(MaterialDatabase, HoldsTheConnexFamiliesWithBasesGenerationAndProvenance) {
 TEST(MaterialDatabase, AgilusGenerationGivesTheSameCodeItsOwnValues) {
   json printer = source_printer();
   printer["generation"] = "agilus30";
+  printer.erase("loaded_resins");  // the profile's FLX930 is a Tango resin: an Agilus printer says its own
   const MaterialDatabase agilus = material_database_from_json(source_materials(), "db", printer, "p");
   const Material& tango_grade = default_material_database().at("FLX9860-DM");
   const Material& agilus_grade = agilus.at("FLX9860-DM");
@@ -194,8 +195,10 @@ TEST(MaterialDatabase, LoaderNamesTheEntryAndFieldOfEachBadValue) {
 }
 
 TEST(MaterialMatch, TargetInsideARangeRanksTheNearestNominalFirst) {
-  const MatchReport r = rank_materials(default_material_database(), 1.1e9);
-  // Several ranges contain 1.1 GPa; DurusWhite's (1000-1200 MPa) has the nearest nominal modulus.
+  // Every grade (no printer state): several ranges contain 1.1 GPa; DurusWhite's (1000-1200 MPa) has the
+  // nearest nominal modulus.
+  const MatchReport r =
+      rank_materials(default_material_database().with_loaded_resins({"any"}, "resins"), 1.1e9);
   EXPECT_EQ(r.matches.front().material->code, "RGD430");
   EXPECT_TRUE(r.matches.front().contains_target);
   EXPECT_EQ(r.matches.front().log_distance, 0.0);
