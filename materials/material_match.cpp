@@ -87,6 +87,22 @@ std::vector<Case> cases_for(const Material& m, double thickness_m, const Printer
   return cases;
 }
 
+bool same_range(const std::optional<PropertyRange>& a, const std::optional<PropertyRange>& b) {
+  return a.has_value() == b.has_value() && (!a || (a->min == b->min && a->max == b->max));
+}
+
+bool same_value(const std::optional<PropertyValue>& a, const std::optional<PropertyValue>& b) {
+  return a.has_value() == b.has_value() && (!a || a->value == b->value);
+}
+
+// Every number the simulator and the printer read is the same: the fin cannot tell them apart.
+bool same_material(const Material& a, const Material& b, const MaterialDatabase& db) {
+  return same_range(a.modulus_pa, b.modulus_pa) && same_range(a.shore, b.shore) &&
+         a.shore_scale == b.shore_scale && same_range(a.density_kg_m3, b.density_kg_m3) &&
+         same_value(a.poisson_ratio, b.poisson_ratio) && same_value(a.loss_factor, b.loss_factor) &&
+         db.resins_for(a) == db.resins_for(b);
+}
+
 }  // namespace
 
 double log_modulus_distance(const Material& material, double target_pa) {
@@ -116,6 +132,15 @@ MatchReport rank_materials(const MaterialDatabase& db, double target_pa) {
     throw InputError("materials: the database has no printable material for the printer's " +
                      db.printer().generation + " resins (expected at least one)");
   for (const Material* m : db.printable()) {
+    // A grade the catalogue cannot tell from one already listed (the same ranges, slots filled alike)
+    // is the same material under another code: one row, its other codes beside it.
+    const auto same = std::find_if(report.matches.begin(), report.matches.end(), [&](const MaterialMatch& x) {
+      return same_material(*x.material, *m, db);
+    });
+    if (same != report.matches.end()) {
+      same->same_as.push_back(m->code);
+      continue;
+    }
     MaterialMatch match;
     match.material = m;
     match.log_distance = log_modulus_distance(*m, target_pa);
@@ -375,6 +400,7 @@ nlohmann::json match_report_to_json(const MatchReport& report) {
                        {"contains_target", m.contains_target},
                        {"log_distance", m.log_distance},
                        {"resins", m.resins}};
+    if (!m.same_as.empty()) row["same_as"] = m.same_as;
     if (m.matched_thickness_m) {
       row["matched_thickness_mm"] = *m.matched_thickness_m * 1e3;
       row["printed_thickness_mm"] = m.printed_thickness_m * 1e3;

@@ -39,7 +39,8 @@ struct MaterialMatch {
   const Material* material = nullptr;
   bool contains_target = false;
   double log_distance = 0.0;
-  std::vector<std::string> resins;  // the resin in each slot, loaded ones first (the printer's state)
+  std::vector<std::string> resins;   // the resin in each slot, loaded ones first (the printer's state)
+  std::vector<std::string> same_as;  // other codes of the same numbers (one row, simulated once)
   // With a design:
   std::optional<double> matched_thickness_m;  // K-preserving thickness at the nominal modulus
   double printed_thickness_m = 0.0;           // the matched one brought into the printable range

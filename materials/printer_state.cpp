@@ -38,7 +38,10 @@ MaterialDatabase MaterialDatabase::with_loaded_resins(const std::vector<std::str
     const std::string at = field + "[" + std::to_string(i) + "]";
     const Material& m = this->at(resins[i], at);
     if (m.digital)
-      throw InputError(at + ": '" + clip_for_message(resins[i]) + "' is a digital material, mixed by the printer (expected a base resin in a cartridge, such as " + joined(m.resin_slots().front(), " or ") + ")");
+      throw InputError(
+          at + ": '" + clip_for_message(resins[i]) +
+          "' is a digital material, mixed by the printer (expected a base resin in a cartridge, such as " +
+          joined(m.resin_slots().front(), " or ") + ")");
     if (std::find(codes.begin(), codes.end(), m.code) != codes.end())
       throw InputError(at + ": '" + m.code + "' is loaded twice (expected different resins)");
     codes.push_back(m.code);
@@ -47,7 +50,8 @@ MaterialDatabase MaterialDatabase::with_loaded_resins(const std::vector<std::str
   out.printer_.loaded_resins = codes;
   out.printer_.loaded_by_default = by_default;
   nlohmann::json documents = documents_;
-  if (documents.is_object() && documents["printer"].is_object()) documents["printer"]["loaded_resins"] = codes;
+  if (documents.is_object() && documents["printer"].is_object())
+    documents["printer"]["loaded_resins"] = codes;
   out.documents_ = std::move(documents);
   return out;
 }
@@ -76,7 +80,8 @@ bool MaterialDatabase::jettable(const Material& material) const {
 std::string MaterialDatabase::unjettable_reason(const Material& material) const {
   if (jettable(material)) return "";
   std::string needs;
-  for (const auto& slot : material.resin_slots()) needs += (needs.empty() ? "" : " + ") + joined(slot, " or ");
+  for (const auto& slot : material.resin_slots())
+    needs += (needs.empty() ? "" : " + ") + joined(slot, " or ");
   return "'" + material.code + "' needs " + needs + ", and the printer has " + loaded_text() + " loaded";
 }
 

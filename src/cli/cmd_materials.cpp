@@ -165,6 +165,11 @@ int run_match(MaterialsArgs a) {
     }
     std::cout << '\n';
     if (!m.thickness_warning.empty()) std::cout << "    ! " << m.thickness_warning << '\n';
+    if (!m.same_as.empty()) {
+      std::cout << "    = the same numbers as";
+      for (const auto& code : m.same_as) std::cout << ' ' << code;
+      std::cout << '\n';
+    }
   }
   return 0;
 }

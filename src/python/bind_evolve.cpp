@@ -94,16 +94,17 @@ void bind_evolve(py::module_& m) {
       [](const py::object& experiment, const py::object& out, int threads, const py::object& progress,
          bool resume, std::optional<int> runs, std::optional<int> generations, std::optional<int> population,
          std::optional<int> evaluations, std::optional<std::uint64_t> seed, const py::object& design,
-         const py::object& database, const py::object& printer) {
+         const py::object& database, const py::object& printer, const std::vector<std::string>& resins) {
         return evolve(experiment, out, threads, progress, resume,
                       Overrides{runs, generations, population, evaluations, seed, design},
-                      load_database(database, printer));
+                      load_database(database, printer, resins));
       },
       py::arg("experiment"), py::kw_only(), py::arg("out"), py::arg("threads") = 0,
       py::arg("progress") = py::none(), py::arg("resume") = false, py::arg("runs") = py::none(),
       py::arg("generations") = py::none(), py::arg("population") = py::none(),
       py::arg("evaluations") = py::none(), py::arg("seed") = py::none(), py::arg("design") = py::none(),
       py::arg("database") = py::none(), py::arg("printer") = py::none(),
+      py::arg("resins") = std::vector<std::string>{},
       R"(Evolve fins (the CLI's `finforge evolve`): the same outputs in `out`, the same bytes for the same seed.
 
 experiment: an experiment file's path, or a dict in its keys (relative paths from the working folder).

@@ -19,6 +19,7 @@ struct ExportArgs {
   double tab_length_mm = 10.0, tab_thickness_mm = 3.0;
   std::string tab_material;
   py::object database, printer;
+  std::vector<std::string> resins;
 };
 
 std::vector<FinDesign> designs_of(const py::object& designs, const MaterialDatabase& db) {
@@ -38,7 +39,7 @@ py::dict export_designs(const py::object& designs_object, const py::object& out_
     throw InputError("format: '" + a.format + "' is not known (expected stl or 3mf)");
   if (a.ascii && a.format != "stl")
     throw InputError("ascii: given with format " + a.format + " (expected stl)");
-  const std::shared_ptr<const MaterialDatabase> database = load_database(a.database, a.printer);
+  const std::shared_ptr<const MaterialDatabase> database = load_database(a.database, a.printer, a.resins);
   const MaterialDatabase& db = *database;
   const std::vector<FinDesign> designs = designs_of(designs_object, db);
   if (a.format == "stl" && designs.size() > 1)
@@ -74,15 +75,17 @@ void bind_export(py::module_& m) {
       "export",
       [](const py::object& designs, const py::object& out, const std::string& format, bool ascii, bool tab,
          const py::object& holes, double tab_length_mm, double tab_thickness_mm,
-         const std::string& tab_material, bool force, const py::object& database, const py::object& printer) {
+         const std::string& tab_material, bool force, const py::object& database, const py::object& printer,
+         const std::vector<std::string>& resins) {
         return export_designs(designs, out,
                               ExportArgs{format, ascii, tab, force, holes, tab_length_mm, tab_thickness_mm,
-                                         tab_material, database, printer});
+                                         tab_material, database, printer, resins});
       },
       py::arg("designs"), py::kw_only(), py::arg("out"), py::arg("format") = "3mf", py::arg("ascii") = false,
       py::arg("tab") = true, py::arg("holes") = py::none(), py::arg("tab_length_mm") = 10.0,
       py::arg("tab_thickness_mm") = 3.0, py::arg("tab_material") = "", py::arg("force") = false,
       py::arg("database") = py::none(), py::arg("printer") = py::none(),
+      py::arg("resins") = std::vector<std::string>{},
       R"(Write a printable mesh (the CLI's `finforge export`): the same file for the same designs.
 
 designs: one design (Design, dict or path) or a list of them (a plate; 3MF only), bound to materials.

@@ -86,10 +86,7 @@ void bind_materials(py::module_& parent) {
           throw InputError("rank: '" + rank + "' is not known (expected stiffness or speed)");
         o.fastest = rank == "speed";
         if (o.fastest && design.is_none()) throw InputError("rank: speed given without design");
-        std::shared_ptr<const MaterialDatabase> db = load_database(database, printer);
-        if (!resins.empty())
-          db = std::make_shared<const MaterialDatabase>(db->with_loaded_resins(resins, "resins"));
-        return match(modulus_gpa, design, top, o, db);
+        return match(modulus_gpa, design, top, o, load_database(database, printer, resins));
       },
       py::kw_only(), py::arg("modulus_gpa") = py::none(), py::arg("design") = py::none(), py::arg("top") = 5,
       py::arg("robust") = false, py::arg("samples") = 0, py::arg("seed") = 1, py::arg("threads") = 0,

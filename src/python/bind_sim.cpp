@@ -261,6 +261,13 @@ std::shared_ptr<const MaterialDatabase> load_database(const py::object& database
                              printer.is_none() ? "" : to_path(printer, "printer")));
 }
 
+std::shared_ptr<const MaterialDatabase> load_database(const py::object& database, const py::object& printer,
+                                                      const std::vector<std::string>& resins) {
+  std::shared_ptr<const MaterialDatabase> db = load_database(database, printer);
+  if (resins.empty()) return db;
+  return std::make_shared<const MaterialDatabase>(db->with_loaded_resins(resins, "resins"));
+}
+
 FinDesign to_design(const py::handle& o, const std::string& field, const MaterialCatalogue* db) {
   if (db == nullptr) db = &default_material_database();
   if (o.is_none()) return FinDesign{};

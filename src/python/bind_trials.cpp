@@ -155,7 +155,7 @@ void bind_trials(py::module_& parent) {
       "plan",
       [](const py::object& designs, const py::object& out, int replicates, std::uint64_t seed,
          double distance_m, double settle_s, double sd_cm_s, int threads, bool blind,
-         const py::object& database, const py::object& printer) {
+         const py::object& database, const py::object& printer, const std::vector<std::string>& resins) {
         TrialPlanDef def;
         def.replicates = replicates;
         def.seed = seed;
@@ -164,12 +164,12 @@ void bind_trials(py::module_& parent) {
         def.assumed_sd_m_s = sd_cm_s / 100.0;
         def.threads = threads;
         def.blind = blind;
-        return plan(designs, out, def, *load_database(database, printer));
+        return plan(designs, out, def, *load_database(database, printer, resins));
       },
       py::arg("designs"), py::kw_only(), py::arg("out"), py::arg("replicates") = 5, py::arg("seed") = 1,
       py::arg("distance_m") = 1.0, py::arg("settle_s") = 20.0, py::arg("sd_cm_s") = 0.3,
       py::arg("threads") = 0, py::arg("blind") = true, py::arg("database") = py::none(),
-      py::arg("printer") = py::none(),
+      py::arg("printer") = py::none(), py::arg("resins") = std::vector<std::string>{},
       R"(A randomised complete block trial plan (the CLI's `finforge trials plan`), written to `out`.
 
 designs: a list of design files or Designs (bound to materials), or a dict name -> design.

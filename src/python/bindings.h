@@ -27,6 +27,10 @@ FinDesign to_design(const pybind11::handle& object, const std::string& field = "
 // embedded Connex350 set when both are None.
 std::shared_ptr<const MaterialDatabase> load_database(const pybind11::object& database,
                                                       const pybind11::object& printer);
+// With `resins=` (the CLI's --resins): the printer's state; empty, the printer file's.
+std::shared_ptr<const MaterialDatabase> load_database(const pybind11::object& database,
+                                                      const pybind11::object& printer,
+                                                      const std::vector<std::string>& resins);
 
 // Runs `body` with the GIL released. A Python exception raised where `body` calls back into Python
 // (a progress callback, Ctrl-C seen by check_signals) unwinds the C++ and is re-raised here.

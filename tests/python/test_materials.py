@@ -26,3 +26,22 @@ def test_apply_writes_what_the_cli_writes(scratch):
     assert bound.to_dict() == json.loads((scratch / "c.json").read_text())
     # K = E d h^3 / (12 l) is kept: the thickness moved to make up for the material's modulus.
     assert abs(bound.fin_stiffness_n_m / finforge.Design.from_file(design).fin_stiffness_n_m - 1) < 1e-9
+
+
+def test_resins_are_the_printer_state_as_on_the_command_line(scratch):
+    import pytest
+
+    design = EXAMPLES / "printed_fin.json"
+    expected = cli_json("materials", "--resins", "FLX930,RGD835", "match", "--design", design, "--rank", "speed",
+                        "--top", "3", "--json")
+    got = finforge.materials.match(design=design, top=3, rank="speed", resins=["FLX930", "RGD835"])
+    assert got == expected
+    assert got["matches"][0]["code"] in ("FLX9885-DM", "FLX9895-DM")
+    assert all(set(m["resins"]) <= {"FLX930", "RGD835"} for m in got["matches"])
+    with pytest.raises(ValueError, match=r"resins\[0\]: 'NOPE' is not in the materials database"):
+        finforge.materials.match(modulus_gpa=1.0, resins=["NOPE", "RGD835"])
+    fin = {"fin": {"material": "FLX9540-DM", "thickness_mm": 1.5}}
+    with pytest.raises(ValueError, match="'FLX9540-DM' needs FLX980 or FLX930 \\+ RGD525"):
+        finforge.export(fin, out=str(scratch / "fin.3mf"))
+    finforge.export(fin, out=str(scratch / "fin.3mf"), resins=["FLX930", "RGD525"])
+    assert (scratch / "fin.3mf").stat().st_size > 1000
