@@ -5,6 +5,7 @@
 #include <numbers>
 #include <set>
 #include <sstream>
+#include <tuple>
 
 #include "core/files.h"
 #include "core/json_reader.h"
@@ -168,6 +169,10 @@ void read_properties(JsonObjectReader& named, Material& m) {
     m.poisson_ratio = read_value(*v, named.field("poisson_ratio"), 0.0, 0.5);
   if (const nlohmann::json* v = named.child("loss_factor"))
     m.loss_factor = read_value(*v, named.field("loss_factor"), 0.0, 2.0);
+  for (auto [key, out, scale] : {std::tuple{"tensile_strength_mpa", &m.tensile_strength_pa, 1e6},
+                                 {"elongation_percent", &m.elongation_at_break, 0.01},
+                                 {"flexural_modulus_mpa", &m.flexural_modulus_pa, 1e6}})
+    if (const nlohmann::json* v = named.child(key)) *out = read_range(*v, named.field(key), scale);
   check_derived(named, m);
   if (m.printable_alone && !m.modulus_pa)
     throw InputError(named.field("youngs_modulus_mpa") +
@@ -480,6 +485,9 @@ nlohmann::json material_to_json(const Material& m) {
     j["shore"]["scale"] = std::string(1, m.shore_scale);
   }
   if (m.density_kg_m3) j["density_g_cm3"] = range(*m.density_kg_m3, 1000.0);
+  if (m.tensile_strength_pa) j["tensile_strength_mpa"] = range(*m.tensile_strength_pa, 1e6);
+  if (m.elongation_at_break) j["elongation_percent"] = range(*m.elongation_at_break, 0.01);
+  if (m.flexural_modulus_pa) j["flexural_modulus_mpa"] = range(*m.flexural_modulus_pa, 1e6);
   return j;
 }
 

@@ -62,6 +62,9 @@ struct Material {
   std::optional<PropertyRange> density_kg_m3;
   std::optional<PropertyValue> poisson_ratio;  // 0 .. 0.5
   std::optional<PropertyValue> loss_factor;    // tan delta near 1 Hz at 20-25 C
+  // The data sheet's other columns, where published: not used by the simulator (tensile, D-638 / D-412;
+  // flexural, D-790; docs/materials.md), kept as limits: elongation as a fraction (0.55 = 55 %).
+  std::optional<PropertyRange> tensile_strength_pa, elongation_at_break, flexural_modulus_pa;
   std::string note;
   std::array<double, 3> display_rgb{0.8, 0.8, 0.8};  // 0..1, for 3MF display colours and figures
 

@@ -94,6 +94,9 @@ int run_show(const MaterialsArgs& a) {
   line("Young's modulus", m.modulus_pa, 1e6, "MPa");
   line("Shore hardness", m.shore, 1.0, std::string("Shore ") + (m.shore_scale ? m.shore_scale : '?'));
   line("density", m.density_kg_m3, 1000.0, "g/cm^3");
+  line("flexural modulus (not simulated)", m.flexural_modulus_pa, 1e6, "MPa");
+  line("tensile strength", m.tensile_strength_pa, 1e6, "MPa");
+  line("elongation at break", m.elongation_at_break, 0.01, "%");
   for (const auto& [what, v] :
        {std::pair{"Poisson ratio", m.poisson_ratio}, {"loss factor (~1 Hz)", m.loss_factor}})
     if (v)

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <numbers>
 #include <sstream>
 
 #include "core/error.h"
@@ -14,6 +15,7 @@
 #include "pipeline/number_text.h"
 #include "pipeline/pipeline_report.h"
 #include "sim/design_io.h"
+#include "sim/root_strain.h"
 
 namespace finforge {
 
@@ -260,6 +262,22 @@ FinDesign reference_fin(const PipelineDef& p, const FinDesign& printable, const 
   return ref;
 }
 
+// A fin beats thousands of times: warn when the predicted surface strain at the clamp passes a quarter of
+// the root material's elongation at break (an estimated fatigue margin for elastomers and blends).
+void warn_of_root_strain(const MaterialDatabase& db, const FinDesign& printable,
+                         std::vector<std::string>& warnings) {
+  const Material& root = *blade_materials(db, printable).front();
+  if (!root.elongation_at_break) return;
+  const RootStrain r = peak_root_strain(printable);
+  if (r.strain <= 0.25 * root.elongation_at_break->min) return;
+  warnings.push_back("export: the predicted peak bending strain at the clamp is " + str(100 * r.strain) +
+                     " % (the root joint's " + str(r.peak_joint_angle_rad * 180 / std::numbers::pi) +
+                     " deg over one " + str(r.segment_length_m * 1e3) + " mm segment), over a quarter of " +
+                     root.code + "'s elongation at break (" + str(100 * root.elongation_at_break->min) +
+                     " .. " + str(100 * root.elongation_at_break->max) +
+                     " %): a root bent so far for thousands of beats may tear; a thinner plate strains less");
+}
+
 // fin.stl, fin.3mf, and the trial plate: trial_set.3mf when both fins print in one job, else one
 // trial_set_jobN.3mf per job the printer needs.
 void stage_export(const PipelineDef& p, const fs::path& dir, std::vector<std::string>& warnings) {
@@ -291,6 +309,7 @@ void stage_export(const PipelineDef& p, const fs::path& dir, std::vector<std::st
                        ".3mf, one print job each");
   }
   write_design_file((dir / "export" / "reference_design.json").string(), reference);
+  warn_of_root_strain(db, printable, warnings);
 }
 
 void stage_trials(const PipelineDef& p, const fs::path& dir, std::vector<std::string>& warnings) {

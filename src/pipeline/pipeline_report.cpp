@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 #include <sstream>
 
 #include "core/json_reader.h"
@@ -11,6 +12,7 @@
 #include "pipeline/fin_figures.h"
 #include "pipeline/number_text.h"
 #include "sim/design_io.h"
+#include "sim/root_strain.h"
 #include "sim/simulation.h"
 #include "sim/trajectory.h"
 
@@ -158,7 +160,27 @@ struct ReportFigures {
   std::string stiffness_svg;        // graded fins: EI(s) along the chord
   SimulationResult run;             // the printable design's simulation the tail-beat frames come from
   double evolved_speed_cm_s = 0.0;  // the evolved design's mean speed, for what printing costs
+  std::string root_strain_text;     // the clamp's predicted peak strain beside the root's elongation
 };
+
+// "Predicted peak bending strain at the clamp: 0.9 % (... elongation at break 55 .. 65 %)."
+std::string root_strain_text(const MaterialDatabase& db, const FinDesign& printable) {
+  const RootStrain r = peak_root_strain(printable);
+  std::ostringstream o;
+  o << "Predicted peak bending strain at the clamp: " << num(100 * r.strain, 3) << " % (the root joint's "
+    << num(r.peak_joint_angle_rad * 180 / std::numbers::pi, 3) << "&deg; over one "
+    << num(r.segment_length_m * 1e3, 3) << " mm segment, at the plate's surface)";
+  const std::string code =
+      printable.fin.bands.empty() ? printable.fin.material.code : printable.fin.bands.front().material.code;
+  const Material* m = code.empty() ? nullptr : db.find(code);
+  if (m && m->elongation_at_break)
+    o << "; " << xml_escape(m->code) << " breaks at " << num(100 * m->elongation_at_break->min) << " .. "
+      << num(100 * m->elongation_at_break->max) << " % elongation (the data sheet), "
+      << (r.strain > 0.25 * m->elongation_at_break->min ? "so the root is at risk over many beats"
+                                                        : "so the root has a margin of more than four");
+  o << ".";
+  return o.str();
+}
 
 // EI(s) = E'(s) d(s) h(s)^3 / 12 along the chord, one series per band.
 std::string stiffness_profile_svg(const FinDef& fin) {
@@ -310,7 +332,8 @@ void write_fin_and_motion(std::ostream& o, const StageOutputs& s, const ReportFi
     << svg_image(f.fin_svg, "the exported fin") << "\n<p>"
     << "The fin prints as one continuous plate (its simulation segments leave no seam); the root tab clamps "
        "into the "
-       "servo horn.</p>\n";
+       "servo horn. "
+    << f.root_strain_text << "</p>\n";
   o << "<h2>5. Motion over one tail-beat</h2>\n"
     << svg_image(f.beat_svg, "tail-beat frames") << "\n<p>Simulated "
     << num(s.printable.simulation.duration_s) << " s: mean speed " << num(f.run.mean_speed_m_s * 100, 3)
@@ -357,7 +380,8 @@ std::string write_pipeline_report(const PipelineDef& p, const std::string& dir_t
                                   const nlohmann::json& state, int /*threads*/) {
   const fs::path dir(dir_text);
   const StageOutputs outputs = read_stage_outputs(dir, *p.database);
-  const ReportFigures figures = make_figures(dir, outputs.printable, outputs.best);
+  ReportFigures figures = make_figures(dir, outputs.printable, outputs.best);
+  figures.root_strain_text = root_strain_text(*p.database, outputs.printable);
   std::ostringstream o;
   write_head_and_evolution(o, p, outputs, dir);
   write_designs(o, outputs, figures);

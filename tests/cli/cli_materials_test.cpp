@@ -143,7 +143,7 @@ TEST(CliMaterials, ExportRefusesWhatTheLoadedResinsCannotJet) {
   const auto out = (dir / "fin.3mf").string();
   const auto blade = run_finforge("export " + design + " --resins FLX930,RGD835 --out " + out);
   EXPECT_ONE_LINE_ERROR(blade,
-                        "'FLX9540-DM' needs FLX980 or FLX930 + RGD525, and the printer has FLX930 + RGD835");
+                        "'FLX9540-DM' needs FLX930 or FLX980 + RGD525, and the printer has FLX930 + RGD835");
   EXPECT_FALSE(std::filesystem::exists(out));
   const auto other_pair = run_finforge("export " + design + " --resins FLX930,RGD525 --out " + out);
   EXPECT_EQ(other_pair.status, 0) << other_pair.err;

@@ -81,6 +81,17 @@ TEST(CliRun, DefaultRunEndsWithConsistentOutputsAndAReportThatLoadsInABrowser) {
   EXPECT_NEAR(value("size_y"), height_mm, 1e-3) << info.out;
   const std::string report = read_text(dir / "report.html");
   EXPECT_NE(report.find(material), std::string::npos);
+  // What printing costs (evolved against printable speed) and what the clamp must survive.
+  EXPECT_NE(report.find("What printing costs: the evolved fin is predicted to swim"), std::string::npos);
+  EXPECT_NE(report.find("Predicted peak bending strain at the clamp"), std::string::npos);
+  EXPECT_NE(report.find("% elongation (the data sheet)"), std::string::npos);
+  // The loaded FLX930 + RGD835 (examples/pipeline_default.json) jet the blade, the tab and the reference.
+  const auto reference = nlohmann::json::parse(read_text(dir / "export" / "reference_design.json"));
+  for (const std::string& code : {material, reference["fin"]["material"].get<std::string>()})
+    EXPECT_TRUE(code.rfind("FLX98", 0) == 0 || code.rfind("RGD84", 0) == 0 || code.rfind("RGD85", 0) == 0 ||
+                code == "RGD835" || code == "FLX930")
+        << code;
+  EXPECT_EQ(report.find("RGD525"), std::string::npos);
   EXPECT_EQ(report.find("http://"), report.find("http://www.w3.org"));  // nothing fetched but SVG namespaces
   expect_report_loads_in_a_browser(dir);
   // The README's headline picture shows this run: scripts/headline_picture.sh recorded what it shows.

@@ -108,7 +108,7 @@ TEST(GradedExport, BandsOfTwoResinPairsAreRefusedNamingTheResins) {
   } catch (const InputError& e) {
     // The printer has FLX930 + RGD835 loaded: the band needs RGD525, and the message says so.
     EXPECT_NE(
-        std::string(e.what()).find("fin.bands[2].material: 'FLX9595-DM' needs FLX980 or FLX930 + RGD525"),
+        std::string(e.what()).find("fin.bands[2].material: 'FLX9595-DM' needs FLX930 or FLX980 + RGD525"),
         std::string::npos)
         << e.what();
   }

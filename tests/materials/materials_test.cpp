@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <functional>
+#include <map>
 #include <numbers>
 #include <sstream>
 
@@ -113,10 +114,16 @@ TEST(MaterialDatabase, PublishedValuesEqualTheDataSheet) {
     std::getline(cells, lo, ',');
     std::getline(cells, hi, ',');
     const Material& m = db.at(code);
-    const PropertyRange* r = property == "modulus_mpa" ? (m.modulus_pa ? &*m.modulus_pa : nullptr)
-                                                       : (m.shore ? &*m.shore : nullptr);
+    const std::map<std::string, std::pair<const std::optional<PropertyRange>*, double>> columns = {
+        {"modulus_mpa", {&m.modulus_pa, 1e6}},
+        {"shore", {&m.shore, 1.0}},
+        {"tensile_strength_mpa", {&m.tensile_strength_pa, 1e6}},
+        {"elongation_percent", {&m.elongation_at_break, 0.01}},
+        {"flexural_modulus_mpa", {&m.flexural_modulus_pa, 1e6}}};
+    ASSERT_EQ(columns.count(property), 1u) << line;
+    const auto& [column, scale] = columns.at(property);
+    const PropertyRange* r = column->has_value() ? &**column : nullptr;
     ASSERT_NE(r, nullptr) << line;
-    const double scale = property == "modulus_mpa" ? 1e6 : 1.0;
     EXPECT_DOUBLE_EQ(r->min / scale, std::stod(lo)) << line;
     EXPECT_DOUBLE_EQ(r->max / scale, std::stod(hi)) << line;
     EXPECT_EQ(provenance_name(r->provenance), std::string("published")) << line;

@@ -68,7 +68,7 @@ TEST(PrinterState, ABadStateNamesTheFieldAndTheCode) {
     ADD_FAILURE();
   } catch (const InputError& e) {
     EXPECT_NE(
-        std::string(e.what()).find("needs FLX980 or FLX930 + RGD525, and the printer has FLX930 + RGD835"),
+        std::string(e.what()).find("needs FLX930 or FLX980 + RGD525, and the printer has FLX930 + RGD835"),
         std::string::npos)
         << e.what();
   }

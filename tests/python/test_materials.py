@@ -41,7 +41,7 @@ def test_resins_are_the_printer_state_as_on_the_command_line(scratch):
     with pytest.raises(ValueError, match=r"resins\[0\]: 'NOPE' is not in the materials database"):
         finforge.materials.match(modulus_gpa=1.0, resins=["NOPE", "RGD835"])
     fin = {"fin": {"material": "FLX9540-DM", "thickness_mm": 1.5}}
-    with pytest.raises(ValueError, match="'FLX9540-DM' needs FLX980 or FLX930 \\+ RGD525"):
+    with pytest.raises(ValueError, match="'FLX9540-DM' needs FLX930 or FLX980 \\+ RGD525"):
         finforge.export(fin, out=str(scratch / "fin.3mf"))
     finforge.export(fin, out=str(scratch / "fin.3mf"), resins=["FLX930", "RGD525"])
     assert (scratch / "fin.3mf").stat().st_size > 1000
