@@ -204,8 +204,8 @@ TEST(MaterialDatabase, LoaderNamesTheEntryAndFieldOfEachBadValue) {
 TEST(MaterialMatch, TargetInsideARangeRanksTheNearestNominalFirst) {
   // Every grade (no printer state): several ranges contain 1.1 GPa; DurusWhite's (1000-1200 MPa) has the
   // nearest nominal modulus.
-  const MatchReport r =
-      rank_materials(default_material_database().with_loaded_resins({"any"}, "resins"), 1.1e9);
+  const MaterialDatabase any = default_material_database().with_loaded_resins({"any"}, "resins");
+  const MatchReport r = rank_materials(any, 1.1e9);  // its matches point into `any`
   EXPECT_EQ(r.matches.front().material->code, "RGD430");
   EXPECT_TRUE(r.matches.front().contains_target);
   EXPECT_EQ(r.matches.front().log_distance, 0.0);
