@@ -57,8 +57,11 @@ py::dict plan(const py::object& designs, const py::object& out_object, const Tri
   const OutputFolderLock lock(out, "out");  // the CLI's rules: one writer, never a folder of the user's
   const std::vector<std::string> files = design_files(designs, out, db);
   TrialPlan p;
-  without_gil([&] {
-    p = make_trial_plan(files, def, db);
+  run_interruptible([&](const std::function<void()>& interrupt) {  // Ctrl-C stops the plan's simulations
+    TrialPlanDef with_interrupt = def;
+    with_interrupt.interrupt = &interrupt;
+    p = make_trial_plan(files, with_interrupt, db);
+    p.def.interrupt = nullptr;  // the hook ends with this call
     write_trial_plan(p, out);
   });
   py::dict d = from_json(plan_to_json(p));
@@ -90,8 +93,10 @@ py::dict analyze(const py::object& plan_object, const py::object& sheet_object, 
                                                : to_path(out_object, "out");
   const OutputFolderLock lock(out, "out");
   TrialAnalysis a;
-  without_gil([&] {
-    a = analyze_trials(p, trials, options);
+  run_interruptible([&](const std::function<void()>& interrupt) {  // Ctrl-C stops the fit
+    AnalysisOptions with_interrupt = options;
+    with_interrupt.interrupt = &interrupt;
+    a = analyze_trials(p, trials, with_interrupt);
     write_trial_analysis(a, out);
   });
   py::dict d = from_json(analysis_to_json(a));

@@ -26,6 +26,7 @@ struct Fit {
   double drag_before = 0, thrust_before = 1;
   FinDesign reference;  // the values before, of every coefficient
   ThreadPool& pool;
+  const std::function<void()>* interrupt = nullptr;
 
   // Every fin's steady speed with the keys at exp(x) (the drag and thrust at their values before
   // unless fitted, as the one-coefficient calibration always did).
@@ -38,7 +39,7 @@ struct Fit {
       for (std::size_t j = 0; j < keys.size(); ++j) set_coefficient(d, keys[j], std::exp(x[j]));
       designs.push_back(d);
     }
-    const std::vector<SimulationResult> r = simulate_all(designs, pool);
+    const std::vector<SimulationResult> r = simulate_all(designs, pool, interrupt);
     std::vector<double> v(r.size(), 0.0);
     for (std::size_t i = 0; i < r.size(); ++i) v[i] = r[i].valid ? r[i].steady_speed_m_s * 100.0 : 0.0;
     return v;
@@ -211,9 +212,9 @@ std::vector<double> least_squares_covariance(const std::vector<double>& jacobian
 }
 
 void calibrate(const TrialPlan& plan, const FinMeans& data, const std::string& model, int threads,
-               Calibration& c) {
+               Calibration& c, const std::function<void()>* interrupt) {
   ThreadPool pool(resolve_thread_count(threads));
-  Fit f{plan, data, {}, 0, 1, {}, pool};
+  Fit f{plan, data, {}, 0, 1, {}, pool, interrupt};
   for (std::size_t i = 0; i < data.n.size(); ++i)
     if (data.n[i] > 0) f.with_data.push_back(i);
   if (f.with_data.empty()) {

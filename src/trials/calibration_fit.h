@@ -12,6 +12,7 @@
 // trials cannot identify it; docs/lab-loop.md.)
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -61,8 +62,9 @@ struct FinMeans {
 
 // `model`: "drag", "drag+thrust" or "auto"; anything else is an InputError naming `field`.
 void check_calibration_model(const std::string& model, const std::string& field);
+// `interrupt`, when set, is every fit simulation's SimulationOptions::interrupt (Python's Ctrl-C).
 void calibrate(const TrialPlan& plan, const FinMeans& data, const std::string& model, int threads,
-               Calibration& calibration);
+               Calibration& calibration, const std::function<void()>* interrupt = nullptr);
 
 // The design-file form of a calibration's uncertainty (sim/calibration.h), and `design` with the fitted
 // coefficients and that uncertainty.

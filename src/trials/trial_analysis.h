@@ -3,6 +3,7 @@
 // drag (and optionally a thrust scale) to the measured speeds.
 #pragma once
 
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -45,6 +46,7 @@ struct AnalysisOptions {
   // "drag", "drag+thrust" (what fit_thrust asks for) or "auto" (chosen by AICc; calibration_fit.h)
   std::string coefficients = "drag";
   int threads = 0;
+  const std::function<void()>* interrupt = nullptr;  // every fit's simulations (Python's Ctrl-C)
 };
 
 struct TrialAnalysis {

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -24,6 +25,8 @@ struct TrialPlanDef {
   // shows no prediction, so the stopwatch cannot favour one; key.html and plan.json hold the key and the
   // predictions; `trials analyze` decodes. false: the open sheet of before, for pilots.
   bool blind = true;
+  // Passed to every simulation (SimulationOptions::interrupt): Python's Ctrl-C. Not owned, not saved.
+  const std::function<void()>* interrupt = nullptr;
 };
 
 struct PlannedFin {

@@ -87,6 +87,33 @@ except KeyboardInterrupt:
     assert float(r.stdout.split()[-1]) < 20
 
 
+def test_ctrl_c_stops_a_trial_plan_and_leaves_no_plan():
+    # A plan predicts each fin over its material's range on worker threads; Ctrl-C stops it, and the
+    # folder holds no plan.
+    import os
+    import subprocess
+    import sys
+    import tempfile
+
+    out = tempfile.mkdtemp()
+    script = f"""
+import os, signal, threading, time, finforge
+fin = {{"fin": {{"segments": 20, "material": "FLX9885-DM"}}, "simulation": {{"duration_s": 600, "time_step_ms": 2}}}}
+threading.Timer(1.0, lambda: os.kill(os.getpid(), signal.SIGINT)).start()
+t = time.monotonic()
+try:
+    finforge.trials.plan({{"a": fin, "b": fin}}, out={out + "/plan"!r}, threads=2)
+    print("finished")
+except KeyboardInterrupt:
+    print("interrupted after", time.monotonic() - t)
+"""
+    r = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=300, env=os.environ)
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.startswith("interrupted after"), r.stdout
+    assert float(r.stdout.split()[-1]) < 20
+    assert not os.path.exists(os.path.join(out, "plan", "plan.json"))
+
+
 def test_dicts_that_contain_themselves_or_nest_deeply_are_value_errors():
     import pytest
 
