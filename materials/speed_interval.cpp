@@ -122,11 +122,12 @@ double two_sided_95_quantile(int dof) {
 }
 
 std::vector<SpeedInterval> predict_speed_intervals(const MaterialDatabase& db,
-                                                   std::span<const FinDesign> designs, ThreadPool& pool) {
+                                                   std::span<const FinDesign> designs, ThreadPool& pool,
+                                                   const std::function<void()>* interrupt) {
   std::vector<FinDesign> all;
   std::vector<Plan> plans;
   for (const FinDesign& d : designs) plans.push_back(variants(db, d, all));
-  const std::vector<SimulationResult> results = simulate_all(all, pool);
+  const std::vector<SimulationResult> results = simulate_all(all, pool, interrupt);
   std::vector<SpeedInterval> out;
   std::size_t at = 0;
   for (std::size_t i = 0; i < designs.size(); ++i) {

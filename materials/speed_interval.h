@@ -9,6 +9,7 @@
 // An uncalibrated design without a material has a zero-width interval.
 #pragma once
 
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <span>
 #include <vector>
@@ -31,8 +32,10 @@ struct SpeedInterval {
 // log step of the coefficients' central differences (5 %: well above the simulator's noise floor).
 constexpr double kCoefficientLogStep = 0.05;
 
+// `interrupt`: every simulation's SimulationOptions::interrupt (Python's Ctrl-C); nullptr, none.
 std::vector<SpeedInterval> predict_speed_intervals(const MaterialDatabase& db,
-                                                   std::span<const FinDesign> designs, ThreadPool& pool);
+                                                   std::span<const FinDesign> designs, ThreadPool& pool,
+                                                   const std::function<void()>* interrupt = nullptr);
 SpeedInterval predict_speed_interval(const MaterialDatabase& db, const FinDesign& design, ThreadPool& pool);
 // The same, simulated on this thread (inside a job that is already one of many in parallel).
 SpeedInterval predict_speed_interval(const MaterialDatabase& db, const FinDesign& design);

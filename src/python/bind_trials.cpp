@@ -135,8 +135,12 @@ void bind_next(py::module_& m) {
         def.threads = threads;
         validate(def);
         const OutputFolderLock lock(dir, "out");
-        without_gil([&] {
-          write_next_fins(choose_next_fins(db, model, printable_candidates(db, model, o), o), def, db, dir);
+        run_interruptible([&](const std::function<void()>& interrupt) {  // Ctrl-C stops the predictions
+          NextOptions with_interrupt = o;
+          with_interrupt.interrupt = &interrupt;
+          write_next_fins(
+              choose_next_fins(db, model, printable_candidates(db, model, with_interrupt), with_interrupt),
+              def, db, dir);
         });
         return from_json(read_json_file((fs::path(dir) / "next.json").string()));
       },

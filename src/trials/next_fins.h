@@ -13,6 +13,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,7 @@ struct NextOptions {
   bool random = false;
   std::uint64_t seed = 1;  // random picks only
   int threads = 0;
+  const std::function<void()>* interrupt = nullptr;  // every simulation's (Python's Ctrl-C); not owned
 };
 
 struct NextCandidate {
