@@ -41,18 +41,20 @@ def test_simulations_in_threads_equal_serial_ones():
     assert out == serial
 
 
-def test_ctrl_c_stops_one_long_simulation():
-    # An hour of swimming at 20 segments is minutes of C++: SIGINT must reach it within a few thousand steps.
+def expect_ctrl_c_stops(setup, call):
+    """Runs `call` (Python source, after `setup`) in a fresh interpreter that sends itself SIGINT after 1 s:
+    it must raise KeyboardInterrupt within 20 s."""
     import os
     import subprocess
     import sys
 
-    script = """
+    script = f"""
 import os, signal, threading, time, finforge
+{setup}
 threading.Timer(1.0, lambda: os.kill(os.getpid(), signal.SIGINT)).start()
 t = time.monotonic()
 try:
-    finforge.simulate({"fin": {"segments": 20}, "simulation": {"duration_s": 3600, "time_step_ms": 2}})
+    {call}
     print("finished")
 except KeyboardInterrupt:
     print("interrupted after", time.monotonic() - t)
@@ -61,57 +63,39 @@ except KeyboardInterrupt:
     assert r.returncode == 0, r.stderr
     assert r.stdout.startswith("interrupted after"), r.stdout
     assert float(r.stdout.split()[-1]) < 20
+
+
+LONG_RUN = '"simulation": {"duration_s": 600, "time_step_ms": 2}'
+
+
+def test_ctrl_c_stops_one_long_simulation():
+    # An hour of swimming at 20 segments is minutes of C++: SIGINT must reach it within a few thousand steps.
+    expect_ctrl_c_stops(
+        "", 'finforge.simulate({"fin": {"segments": 20}, "simulation": {"duration_s": 3600, "time_step_ms": 2}})'
+    )
 
 
 def test_ctrl_c_stops_a_match_running_on_worker_threads():
     # A match simulates every grade on worker threads, where Python sees no signal: the main thread watches
     # for it and the workers stop at their next interrupt check. Unstopped this is hours of C++.
-    import os
-    import subprocess
-    import sys
-
-    script = """
-import os, signal, threading, time, finforge
-design = {"fin": {"segments": 20}, "simulation": {"duration_s": 600, "time_step_ms": 2}}
-threading.Timer(1.0, lambda: os.kill(os.getpid(), signal.SIGINT)).start()
-t = time.monotonic()
-try:
-    finforge.materials.match(design=design, robust=True, threads=2)
-    print("finished")
-except KeyboardInterrupt:
-    print("interrupted after", time.monotonic() - t)
-"""
-    r = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=300, env=os.environ)
-    assert r.returncode == 0, r.stderr
-    assert r.stdout.startswith("interrupted after"), r.stdout
-    assert float(r.stdout.split()[-1]) < 20
+    expect_ctrl_c_stops(
+        'design = {"fin": {"segments": 20}, ' + LONG_RUN + "}",
+        "finforge.materials.match(design=design, robust=True, threads=2)",
+    )
 
 
 def test_ctrl_c_stops_a_trial_plan_and_leaves_no_plan():
     # A plan predicts each fin over its material's range on worker threads; Ctrl-C stops it, and the
     # folder holds no plan.
     import os
-    import subprocess
-    import sys
     import tempfile
 
-    out = tempfile.mkdtemp()
-    script = f"""
-import os, signal, threading, time, finforge
-fin = {{"fin": {{"segments": 20, "material": "FLX9885-DM"}}, "simulation": {{"duration_s": 600, "time_step_ms": 2}}}}
-threading.Timer(1.0, lambda: os.kill(os.getpid(), signal.SIGINT)).start()
-t = time.monotonic()
-try:
-    finforge.trials.plan({{"a": fin, "b": fin}}, out={out + "/plan"!r}, threads=2)
-    print("finished")
-except KeyboardInterrupt:
-    print("interrupted after", time.monotonic() - t)
-"""
-    r = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=300, env=os.environ)
-    assert r.returncode == 0, r.stderr
-    assert r.stdout.startswith("interrupted after"), r.stdout
-    assert float(r.stdout.split()[-1]) < 20
-    assert not os.path.exists(os.path.join(out, "plan", "plan.json"))
+    out = os.path.join(tempfile.mkdtemp(), "plan")
+    expect_ctrl_c_stops(
+        'fin = {"fin": {"segments": 20, "material": "FLX9885-DM"}, ' + LONG_RUN + "}",
+        f'finforge.trials.plan({{"a": fin, "b": fin}}, out={out!r}, threads=2)',
+    )
+    assert not os.path.exists(os.path.join(out, "plan.json"))
 
 
 def test_dicts_that_contain_themselves_or_nest_deeply_are_value_errors():
