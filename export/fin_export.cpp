@@ -69,13 +69,6 @@ std::string describe(const std::string& name, const std::string& material, const
   return s.str();
 }
 
-// A graded fin's display colours tell its bands apart by stiffness: log modulus from 0.1 MPa (pale
-// yellow) to 3 GPa (dark blue), so a slicer or GrabCAD Print shows the gradient at a glance.
-std::array<double, 3> stiffness_colour(const Material& m) {
-  const double t = std::clamp((std::log10(m.nominal_modulus_pa()) - 5.0) / (std::log10(3e9) - 5.0), 0.0, 1.0);
-  return {0.99 - 0.90 * t, 0.93 - 0.70 * t, 0.60 - 0.10 * t};
-}
-
 // Applies the --force rule: violations are errors, or warnings when forced.
 void enforce(const std::vector<std::string>& problems, bool force, const std::string& fin,
              std::vector<std::string>& warnings) {
@@ -142,6 +135,11 @@ void check_resins(const std::vector<FinDesign>& designs, const Material& tab, co
 
 }  // namespace
 
+std::array<double, 3> stiffness_colour(double modulus_pa) {
+  const double t = std::clamp((std::log10(modulus_pa) - 5.0) / (std::log10(3e9) - 5.0), 0.0, 1.0);
+  return {0.99 - 0.90 * t, 0.93 - 0.70 * t, 0.60 - 0.10 * t};
+}
+
 std::vector<std::string> printability_problems(const FinDesign& d, const ExportOptions& o,
                                                const PrinterProfile& p) {
   std::vector<std::string> out;
@@ -197,34 +195,96 @@ TriangleMesh appended(TriangleMesh a, const TriangleMesh& b) {
   return a;
 }
 
-// A graded fin as STL: the united solid at `path`, and one file per material beside it
-// (PATH_STEM_<CODE>.stl, the tab in PATH_STEM_tab_<CODE>.stl), as GrabCAD users assign materials per file.
-void export_graded_stl(const FinDesign& design, const ExportOptions& o, const MaterialDatabase& db,
-                       const std::string& path, bool ascii, ExportSummary& summary) {
-  const GradedSolids g = build_graded_solids(design.fin, o.tab);
-  const double dx = o.tab.enabled ? o.tab.length_m : 0.0;
-  const TriangleMesh whole = translated(united_solid(g.whole), dx, 0.0, 0.0);
-  std::map<std::string, TriangleMesh> per_material;  // bands of one material that do not touch: one file
-  for (const BandSolid& b : g.bands)
-    per_material[b.material_code] = appended(per_material[b.material_code], b.mesh);
-  const std::string stem =
-      path.size() > 4 && path.substr(path.size() - 4) == ".stl" ? path.substr(0, path.size() - 4) : path;
-  write_stl(path, whole, ascii);
-  summary.bodies.push_back(describe("fin", "all bands", whole));
-  for (const auto& [code, mesh] : per_material) {
-    const TriangleMesh placed = translated(mesh, dx, 0.0, 0.0);
-    write_stl(stem + "_" + code + ".stl", placed, ascii);
-    summary.bodies.push_back(describe(stem + "_" + code + ".stl", code, placed));
+// The name of fin i on a plate: its blind code or design name when given, else "fin1", "fin2", ...
+std::string object_name(const ExportOptions& o, std::size_t i) {
+  return i < o.object_names.size() ? o.object_names[i] : "fin" + std::to_string(i + 1);
+}
+
+// "out/fin.stl" -> "out/fin": the per-material files are named after it.
+std::string stl_stem(const std::string& path) {
+  return path.size() > 4 && path.substr(path.size() - 4) == ".stl" ? path.substr(0, path.size() - 4) : path;
+}
+
+// One body on the tray, the fin it belongs to, and the colour a slicer shows it in.
+struct PlacedBody {
+  std::string fin;
+  bool tab = false;
+  PrintBody body;
+  std::array<double, 3> colour{};
+};
+
+// Every fin's materials and printability, and the plate's resins, before anything is written.
+void check_plate(const std::vector<FinDesign>& designs, const ExportOptions& o, const MaterialDatabase& db,
+                 ExportSummary& summary) {
+  if (designs.empty()) throw InputError("designs: none given (expected at least one design file)");
+  const Material& tab = tab_material(db, o);
+  for (std::size_t i = 0; i < designs.size(); ++i) {
+    const std::string fin = designs.size() > 1 ? "design " + std::to_string(i + 1) + ": " : "";
+    blade_material(designs[i], db, fin);
+    enforce(printability_problems(designs[i], o, db.printer()), o.force, fin, summary.warnings);
   }
-  if (g.whole.tab) {
-    const std::string tab_code = tab_material(db, o).code;
-    const TriangleMesh tab = translated(*g.whole.tab, dx, 0.0, 0.0);
-    write_stl(stem + "_tab_" + tab_code + ".stl", tab, ascii);
-    summary.bodies.push_back(describe(stem + "_tab_" + tab_code + ".stl", tab_code, tab));
+  check_resins(designs, tab, o, db);
+}
+
+// The plate's bodies where they lie on the tray (fin i at slots[i]): a band each (one part per graded
+// fin) or the blade, and the tab. The 3MF and the per-material STLs are both written from these.
+std::vector<PlacedBody> plate_bodies(const std::vector<FinDesign>& designs,
+                                     const std::vector<PlateSlot>& slots, const ExportOptions& o,
+                                     const MaterialDatabase& db) {
+  const Material& tab = tab_material(db, o);
+  std::vector<PlacedBody> out;
+  for (std::size_t i = 0; i < designs.size(); ++i) {
+    const FinDesign sd = solid_design(designs[i]);
+    const std::string name = object_name(o, i);
+    const double dx = slots[i].x_m + (o.tab.enabled ? o.tab.length_m : 0.0), dy = slots[i].y_m;
+    if (graded(sd)) {  // one part of several bodies: a band each, and the tab
+      const GradedSolids g = build_graded_solids(sd.fin, o.tab);
+      for (std::size_t b = 0; b < g.bands.size(); ++b) {
+        const Material& m = db.at(g.bands[b].material_code);
+        out.push_back(
+            {name,
+             false,
+             {name + " band" + std::to_string(b + 1), translated(g.bands[b].mesh, dx, dy, 0.0), m.code, name},
+             stiffness_colour(m.nominal_modulus_pa())});
+      }
+      if (g.whole.tab)
+        out.push_back({name,
+                       true,
+                       {name + " tab", translated(*g.whole.tab, dx, dy, 0.0), tab.code, name},
+                       tab.display_rgb});
+      continue;
+    }
+    const Material& blade = blade_material(sd, db, "");
+    const FinSolids solids = build_fin_solids(sd.fin, o.tab);
+    out.push_back({name,
+                   false,
+                   {name + " blade", translated(solids.blade, dx, dy, 0.0), blade.code, ""},
+                   blade.display_rgb});
+    if (solids.tab)
+      out.push_back(
+          {name, true, {name + " tab", translated(*solids.tab, dx, dy, 0.0), tab.code, ""}, tab.display_rgb});
   }
-  summary.warnings.push_back(
-      "an STL carries no material: " + path +
-      " is the whole fin; the per-material files beside it carry each material by name");
+  return out;
+}
+
+// One STL per fin and material, as Objet Studio and GrabCAD users assign materials per file:
+// STEM_<CODE>.stl and STEM_tab_<CODE>.stl, with the fin's name after STEM on a plate. Bands of one
+// material that do not touch share a file.
+void write_material_stls(const std::vector<PlacedBody>& bodies, const std::string& stem, bool named_by_fin,
+                         bool ascii, ExportSummary& summary) {
+  std::vector<std::string> order;
+  std::map<std::string, TriangleMesh> files;
+  std::map<std::string, std::string> material_of;
+  for (const PlacedBody& b : bodies) {
+    const std::string file =
+        stem + (named_by_fin ? "_" + b.fin : "") + (b.tab ? "_tab_" : "_") + b.body.material_name + ".stl";
+    if (!files.count(file)) order.push_back(file), material_of[file] = b.body.material_name;
+    files[file] = appended(files[file], b.body.mesh);
+  }
+  for (const std::string& file : order) {
+    write_stl(file, files[file], ascii);
+    summary.bodies.push_back(describe(file, material_of[file], files[file]));
+  }
 }
 
 }  // namespace
@@ -255,8 +315,8 @@ std::vector<const Material*> blade_materials(const MaterialDatabase& db, const F
   std::vector<const Material*> out;
   if (!d.fin.voxel_field.empty())  // no grade of the catalogue is a voxel blend
     throw InputError(fin +
-                     "fin.voxel_field: a voxel-graded fin prints as a voxel stack (expected --format voxel "
-                     "on a J-series printer; a 3MF of its discrete levels is not written yet)");
+                     "fin.voxel_field: a voxel-graded fin prints as a voxel stack (expected --format voxel, "
+                     "or --format 3mf for its discrete levels, alone, on a J-series printer)");
   if (is_graded(d.fin)) {
     for (std::size_t i = 0; i < d.fin.bands.size(); ++i)
       out.push_back(&printable_material(db, d.fin.bands[i].material.code,
@@ -273,21 +333,38 @@ ExportSummary export_stl(const FinDesign& given, const ExportOptions& o, const M
                          const std::string& path, bool ascii) {
   ExportSummary summary;
   const FinDesign design = solid_design(given);
-  if (!design.fin.material.code.empty() || graded(design)) blade_material(design, db, "");
+  const bool has_material = !design.fin.material.code.empty() || graded(design);
+  if (has_material) blade_material(design, db, "");
   enforce(printability_problems(design, o, db.printer()), o.force, "", summary.warnings);
-  if (graded(design)) {
-    export_graded_stl(design, o, db, path, ascii, summary);
+  const double dx = o.tab.enabled ? o.tab.length_m : 0.0;
+  const TriangleMesh whole =
+      translated(graded(design) ? united_solid(build_graded_solids(design.fin, o.tab).whole)
+                                : united_solid(build_fin_solids(design.fin, o.tab)),
+                 dx, 0.0, 0.0);
+  write_stl(path, whole, ascii);
+  summary.bodies.push_back(describe("fin", graded(design) ? "all bands" : design.fin.material.code, whole));
+  if (!has_material) {
+    summary.warnings.push_back(
+        "an STL carries no material: assign one to the whole part in the printer's "
+        "software, or bind one with `finforge materials apply`");
     return summary;
   }
-  const FinSolids solids = build_fin_solids(design.fin, o.tab);
-  const double tab_length = o.tab.enabled ? o.tab.length_m : 0.0;
-  const TriangleMesh solid = translated(united_solid(solids), tab_length, 0.0, 0.0);
-  write_stl(path, solid, ascii);
-  summary.bodies.push_back(describe("fin", design.fin.material.code, solid));
+  // The per-material files share the united solid's frame: the fin's slot at the origin (no tray layout,
+  // so a --force'd oversized fin is written as its united file is).
+  write_material_stls(plate_bodies({design}, {PlateSlot{}}, o, db), stl_stem(path), false, ascii, summary);
   summary.warnings.push_back(
-      "an STL carries no material: assign " +
-      (design.fin.material.code.empty() ? std::string("one") : design.fin.material.code) +
-      " to the whole part in the printer's software, or export 3MF for a rigid tab");
+      "an STL carries no material: " + path +
+      " is the whole fin; the per-material files beside it carry each material by name");
+  return summary;
+}
+
+ExportSummary export_plate_stl(const std::vector<FinDesign>& designs, const ExportOptions& o,
+                               const MaterialDatabase& db, const std::string& path, bool ascii) {
+  ExportSummary summary;
+  check_plate(designs, o, db, summary);
+  write_material_stls(plate_bodies(designs, lay_out_plate(designs, o, db.printer()), o, db), stl_stem(path),
+                      true, ascii, summary);
+  summary.warnings.push_back("an STL carries no material: each file's name gives its fin and material");
   return summary;
 }
 
@@ -319,52 +396,17 @@ std::vector<std::vector<std::size_t>> split_into_jobs(const std::vector<FinDesig
 ExportSummary export_3mf(const std::vector<FinDesign>& designs, const ExportOptions& o,
                          const MaterialDatabase& db, const std::string& path) {
   ExportSummary summary;
-  if (designs.empty()) throw InputError("designs: none given (expected at least one design file)");
-  const Material& tab = tab_material(db, o);
+  check_plate(designs, o, db, summary);
   PrintJob job;
   std::set<std::string> used;
-  auto use = [&](const Material& m) {
-    if (used.insert(m.code).second) job.materials.push_back({m.code, m.display_rgb});
-  };
+  for (PlacedBody& b : plate_bodies(designs, lay_out_plate(designs, o, db.printer()), o, db)) {
+    if (used.insert(b.body.material_name).second) job.materials.push_back({b.body.material_name, b.colour});
+    job.bodies.push_back(std::move(b.body));
+  }
   nlohmann::json design_docs = nlohmann::json::array();
   for (std::size_t i = 0; i < designs.size(); ++i) {
-    const std::string fin = designs.size() > 1 ? "design " + std::to_string(i + 1) + ": " : "";
-    blade_material(designs[i], db, fin);
-    enforce(printability_problems(designs[i], o, db.printer()), o.force, fin, summary.warnings);
-  }
-  check_resins(designs, tab, o, db);
-  const std::vector<PlateSlot> slots = lay_out_plate(designs, o, db.printer());
-  for (std::size_t i = 0; i < designs.size(); ++i) {
-    const FinDesign& d = designs[i];
-    const FinDesign sd = solid_design(d);
-    const std::string name = i < o.object_names.size() ? o.object_names[i] : "fin" + std::to_string(i + 1);
-    const double dx = slots[i].x_m + (o.tab.enabled ? o.tab.length_m : 0.0);
-    if (graded(sd)) {  // one part of several bodies: a band each, and the tab
-      const GradedSolids g = build_graded_solids(sd.fin, o.tab);
-      for (std::size_t b = 0; b < g.bands.size(); ++b) {
-        const Material& m = db.at(g.bands[b].material_code);
-        if (used.insert(m.code).second) job.materials.push_back({m.code, stiffness_colour(m)});
-        job.bodies.push_back({name + " band" + std::to_string(b + 1),
-                              translated(g.bands[b].mesh, dx, slots[i].y_m, 0.0), m.code, name});
-      }
-      if (g.whole.tab) {
-        use(tab);
-        job.bodies.push_back(
-            {name + " tab", translated(*g.whole.tab, dx, slots[i].y_m, 0.0), tab.code, name});
-      }
-    } else {
-      const Material& blade = blade_material(sd, db, "");
-      use(blade);
-      const FinSolids solids = build_fin_solids(sd.fin, o.tab);
-      job.bodies.push_back(
-          {name + " blade", translated(solids.blade, dx, slots[i].y_m, 0.0), blade.code, ""});
-      if (solids.tab) {
-        use(tab);
-        job.bodies.push_back({name + " tab", translated(*solids.tab, dx, slots[i].y_m, 0.0), tab.code, ""});
-      }
-    }
-    nlohmann::json doc = design_to_json(d);
-    doc["object_prefix"] = name;
+    nlohmann::json doc = design_to_json(designs[i]);
+    doc["object_prefix"] = object_name(o, i);
     design_docs.push_back(doc);
   }
   for (const PrintBody& b : job.bodies) summary.bodies.push_back(describe(b.name, b.material_name, b.mesh));

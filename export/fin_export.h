@@ -2,6 +2,7 @@
 // plate layout, and the STL / 3MF files with their materials and metadata.
 #pragma once
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,10 @@ struct ExportOptions {
   // on the tray matches the sheet); empty: "fin1", "fin2", ...
   std::vector<std::string> object_names;
 };
+
+// A graded fin's display colours tell its bands apart by stiffness: log modulus from 0.1 MPa (pale
+// yellow) to 3 GPa (dark blue), so a slicer or GrabCAD Print shows the gradient at a glance.
+std::array<double, 3> stiffness_colour(double modulus_pa);
 
 // Where each fin lands on the tray (the tab's corner at x, y), m.
 struct PlateSlot {
@@ -51,9 +56,16 @@ const Material& tab_material(const MaterialDatabase& db, const ExportOptions& op
 std::vector<const Material*> blade_materials(const MaterialDatabase& db, const FinDesign& design,
                                              const std::string& fin = "");
 
-// One design as one solid (blade and tab united); units mm.
+// One design as one solid (blade and tab united) at `path`, units mm; with a material, one file per
+// material beside it in the same frame (PATH_STEM_<CODE>.stl, the tab in PATH_STEM_tab_<CODE>.stl).
 ExportSummary export_stl(const FinDesign& design, const ExportOptions& options, const MaterialDatabase& db,
                          const std::string& path, bool ascii);
+
+// A plate as the Objet Studio way has it: one STL per fin and material, each where the fin lies on the
+// tray (PATH_STEM_<NAME>_<CODE>.stl, PATH_STEM_<NAME>_tab_<CODE>.stl; NAME from object_names, else
+// fin1, fin2, ...), checked as the 3MF plate is. Nothing is written at `path` itself.
+ExportSummary export_plate_stl(const std::vector<FinDesign>& designs, const ExportOptions& options,
+                               const MaterialDatabase& db, const std::string& path, bool ascii);
 
 // One or more designs as one 3MF plate: per fin a blade object in its material and a tab object in the
 // tab material, object-level materials, display colours, and the designs and finforge version in the

@@ -136,11 +136,22 @@ void require_sound(const TriangleMesh& mesh, double analytic_m3, const std::stri
   }
 }
 
-void validate_holes(const FinDef& fin, const TabDef& tab) {
+}  // namespace
+
+namespace {
+constexpr double kHoleWall = 0.6e-3;  // the printer's minimum feature: thinner webs break or do not print
+}
+
+double root_span_for_holes_m(const TabDef& tab) {
+  if (tab.hole_count == 0) return 0.0;
+  return (tab.hole_count - 1) * tab.hole_spacing_m + tab.hole_diameter_m + 2 * kHoleWall;
+}
+
+void validate_holes(double root_span_m, const TabDef& tab) {
   if (tab.hole_count == 0) return;
   const std::string field = "--holes";
   const double r = 0.5 * tab.hole_diameter_m;
-  const double wall = 0.6e-3;  // the printer's minimum feature: thinner webs break or do not print
+  const double wall = kHoleWall;
   if (tab.hole_diameter_m + 2 * wall > tab.length_m)
     throw InputError(field + ": " + mm(tab.hole_diameter_m) + " holes in a " + mm(tab.length_m) +
                      " long tab would cut it in two (expected diameter <= tab length - 2 x 0.6 mm)");
@@ -148,12 +159,10 @@ void validate_holes(const FinDef& fin, const TabDef& tab) {
     throw InputError(field + ": spacing " + mm(tab.hole_spacing_m) + " for " + mm(tab.hole_diameter_m) +
                      " holes would join them and cut the tab in two (expected spacing >= diameter + 0.6 mm)");
   const double row = (tab.hole_count - 1) * tab.hole_spacing_m + 2 * r;
-  if (row + 2 * wall > fin.height_m)
+  if (root_span_for_holes_m(tab) > root_span_m)
     throw InputError(field + ": a row of " + std::to_string(tab.hole_count) + " holes spans " + mm(row) +
-                     ", more than the tab's height " + mm(fin.height_m) + " less 2 x 0.6 mm walls");
+                     ", more than the tab's height " + mm(root_span_m) + " less 2 x 0.6 mm walls");
 }
-
-}  // namespace
 
 void parse_holes(const std::string& text, const std::string& field, TabDef& tab) {
   // Split by hand, not by std::regex: its recursive matcher overflows the stack on a long value.
@@ -227,7 +236,7 @@ FinSolids build_fin_solids(const FinDef& fin, const TabDef& tab) {
   if (tab.thickness_m < h)
     throw InputError("--tab-thickness: " + mm(tab.thickness_m) + " is thinner than the blade (" + mm(h) +
                      "; expected >= the blade, so the clamp holds it)");
-  validate_holes(fin, tab);
+  validate_holes(fin.height_m, tab);
   Mesh solid;
   to_surface_mesh(box(-tab.length_m, 0.0, 0.0, fin.height_m, 0.0, tab_t), solid);
   const double r = 0.5 * tab.hole_diameter_m;

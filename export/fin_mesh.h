@@ -37,6 +37,13 @@ struct TabDef {
 // "2x2mm@10mm": 2 holes of 2 mm diameter, 10 mm apart. Throws InputError naming `field`.
 void parse_holes(const std::string& text, const std::string& field, TabDef& tab);
 
+// An InputError ("--holes: ...") when the tab's holes do not fit a fin root of span `root_span_m`
+// with 0.6 mm walls, or cut the tab in two.
+void validate_holes(double root_span_m, const TabDef& tab);
+
+// The root span a tab's hole row needs (the row and its two 0.6 mm walls), m; 0 without holes.
+double root_span_for_holes_m(const TabDef& tab);
+
 struct SolidCheck {
   bool closed = false;
   bool manifold = false;

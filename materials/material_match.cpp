@@ -227,7 +227,8 @@ void predict_speeds(const MaterialDatabase& db, const FinDesign& design, const M
     cases[i] = cases_for(*m.material, m.printed_thickness_m, db.printer(), options, db_index);
     for (const Case& c : cases[i]) designs.push_back(design_for(design, *m.material, c));
   }
-  const std::vector<SimulationResult> results = simulate_all(designs, options.threads, options.interrupt);
+  const std::vector<SimulationResult> results =
+      simulate_all(designs, options.threads, options.interrupt, options.progress);
   std::size_t j = 0;
   for (std::size_t i = 0; i < cases.size(); ++i) {
     SpeedRange range;
@@ -274,7 +275,8 @@ void choose_fastest_thicknesses(const FinDesign& design, const PrinterProfile& p
       for (const std::size_t k : picks[i])
         designs.push_back(design_for(design, *report.matches[i].material,
                                      {report.matches[i].material->nominal_modulus_pa(), grid[k]}));
-    const std::vector<SimulationResult> results = simulate_all(designs, options.threads, options.interrupt);
+    const std::vector<SimulationResult> results =
+        simulate_all(designs, options.threads, options.interrupt, options.progress);
     std::size_t j = 0;
     for (std::size_t i = 0; i < n; ++i)
       for (const std::size_t k : picks[i]) {
@@ -341,6 +343,34 @@ void predict_matches(const MaterialDatabase& db, const FinDesign& design, const 
     return a.material->code < b.material->code;
   });
   report.ranking = "worst-case predicted speed";
+}
+
+GradeAtThickness fastest_at_design_thickness(const MaterialDatabase& db, const FinDesign& design,
+                                             const MatchOptions& options, const MatchReport& report) {
+  const double h = design.fin.thickness_m;
+  const PrinterProfile& printer = db.printer();
+  GradeAtThickness best{nullptr, h, 0.0, ""};
+  if (h < printer.min_feature_m) {
+    best.why_not = "thinner than the printer's minimum feature, " + mm(printer.min_feature_m);
+    return best;
+  }
+  if (h > printer.max_thickness_to_height * design.fin.height_m) {
+    best.why_not = "past the thin-plate limit, " + mm(printer.max_thickness_to_height * design.fin.height_m);
+    return best;
+  }
+  std::vector<FinDesign> designs;
+  for (const MaterialMatch& m : report.matches)
+    designs.push_back(design_for(design, *m.material, {m.material->nominal_modulus_pa(), h}));
+  const std::vector<SimulationResult> results =
+      simulate_all(designs, options.threads, options.interrupt, options.progress);
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    if (!results[i].valid) continue;
+    const double v = 100.0 * (options.steady_speed ? results[i].steady_speed_m_s : results[i].mean_speed_m_s);
+    if (best.material == nullptr || v > best.speed_cm_s)
+      best.material = report.matches[i].material, best.speed_cm_s = v;
+  }
+  if (best.material == nullptr) best.why_not = "no grade simulates at it";
+  return best;
 }
 
 FinDesign bind_material(const MaterialDatabase& db, const FinDesign& design, const Material& material,

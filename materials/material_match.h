@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "materials/material_database.h"
+#include "sim/batch.h"
 #include "sim/fin_design.h"
 
 namespace finforge {
@@ -66,6 +67,9 @@ struct MatchOptions {
   // Passed to every simulation (SimulationOptions::interrupt): Python's Ctrl-C. Not owned; no effect on
   // the numbers.
   const std::function<void()>* interrupt = nullptr;
+  // Called after every simulation of each batch (the thickness grids, the speeds): a progress line.
+  // Not owned; no effect on the numbers.
+  const BatchProgress* progress = nullptr;
 };
 
 struct MatchReport {
@@ -93,6 +97,18 @@ double printable_thickness(const PrinterProfile& printer, double wanted_m, doubl
 
 // The design bound to `material`: its code, nominal modulus and density; with `keep_stiffness` also the
 // thickness that keeps K (an InputError if that is not printable).
+// The fastest grade of the report printed at the design's own thickness (each at its nominal modulus, by
+// the speed the options rank by): what printing gives without moving the thickness, beside the match's
+// pick. One simulation per grade.
+struct GradeAtThickness {
+  const Material* material = nullptr;  // none when the thickness does not print or no grade simulates
+  double thickness_m = 0.0;
+  double speed_cm_s = 0.0;
+  std::string why_not;  // "thinner than the printer's minimum feature, 0.6 mm", ...
+};
+GradeAtThickness fastest_at_design_thickness(const MaterialDatabase& db, const FinDesign& design,
+                                             const MatchOptions& options, const MatchReport& report);
+
 FinDesign bind_material(const MaterialDatabase& db, const FinDesign& design, const Material& material,
                         bool keep_stiffness);
 

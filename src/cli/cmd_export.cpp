@@ -8,6 +8,7 @@
 #include "core/units.h"
 #include "export/fin_export.h"
 #include "export/voxel_export.h"
+#include "export/voxel_levels.h"
 #include "sim/design_io.h"
 #include "sim/simulation.h"
 
@@ -48,13 +49,39 @@ int run_voxel_export(const ExportArgs& a, const MaterialDatabase& db, const TabD
   const VoxelStackReadBack back = read_voxel_stack(out);
   const double designed = simulate(make_model(design)).mean_speed_m_s * 100.0;
   const double printed = simulate(make_model(design_from_stack(design, back))).mean_speed_m_s * 100.0;
+  // The same part as discrete levels, for a workflow without voxel printing.
+  const VoxelLevels levels = voxel_levels(design);
+  export_voxel_levels_3mf(levels, tab, (std::filesystem::path(out) / "levels.3mf").string());
+  const double levelled = simulate(make_model(levels.design)).mean_speed_m_s * 100.0;
   std::cout << "voxel stack: " << s.width_px << " x " << s.height_px << " px, " << s.layers << " layers of "
             << printer.voxel_layer_m * 1e6 << " um at " << printer.voxel_x_m * 1e6 << " x "
             << printer.voxel_y_m * 1e6 << " um\nrigid fraction as written: within "
             << 100 * s.max_fraction_error << " % of the target in every one of " << o.chord_bins
             << " chord bins\nread back: the fin as printed swims " << printed << " cm/s, the design "
-            << designed << " cm/s (" << 100 * (printed / designed - 1) << " %)\nwrote " << out
-            << "/{layer_0000.png .. layer_" << s.layers - 1 << ".png, manifest.json}\n";
+            << designed << " cm/s (" << 100 * (printed / designed - 1) << " %)\nas levels ("
+            << levels.design.fin.bands.size() << " bands, phi in steps of " << levels.step
+            << "): " << levelled << " cm/s (" << 100 * (levelled / designed - 1) << " %), levels.3mf\nwrote "
+            << out << "/{layer_0000.png .. layer_" << s.layers - 1 << ".png, manifest.json, levels.3mf}\n";
+  return 0;
+}
+
+// A voxel-graded design as a 3MF: its discrete levels, on a printer that mixes them (a J-series).
+int run_voxel_levels_export(const FinDesign& design, const MaterialDatabase& db, const TabDef& tab,
+                            const std::string& out) {
+  if (!db.printer().voxel_print)
+    throw InputError(
+        "fin.voxel_field: a voxel-graded fin prints on a J-series printer (expected --printer "
+        "materials/j850_printer.json, for --format voxel or its discrete levels as 3MF)");
+  for (const std::string& code : {design.fin.voxel_field.soft.code, design.fin.voxel_field.rigid.code})
+    db.check_jettable(db.at(code, "fin.voxel_field.resins"), "fin.voxel_field.resins");
+  const VoxelLevels levels = voxel_levels(design);
+  const ExportSummary summary = export_voxel_levels_3mf(levels, tab, out);
+  for (const auto& b : summary.bodies) std::cout << b << '\n';
+  const double designed = simulate(make_model(design)).mean_speed_m_s * 100.0;
+  const double levelled = simulate(make_model(levels.design)).mean_speed_m_s * 100.0;
+  std::cout << "as levels (" << levels.design.fin.bands.size() << " bands, phi in steps of " << levels.step
+            << "): " << levelled << " cm/s, the design " << designed << " cm/s ("
+            << 100 * (levelled / designed - 1) << " %)\nwrote " << out << '\n';
   return 0;
 }
 
@@ -63,9 +90,6 @@ int run_export(const ExportArgs& a) {
     throw InputError("--format: '" + a.format + "' is not known (expected stl, 3mf or voxel)");
   if (a.ascii && a.format != "stl")
     throw InputError("--ascii: given with --format " + a.format + " (expected stl)");
-  if (a.format == "stl" && a.design_files.size() > 1)
-    throw InputError("designs: " + std::to_string(a.design_files.size()) +
-                     " given with --format stl (expected one; several make a plate with --format 3mf)");
   const MaterialDatabase db = *load_database(a.database);
   ExportOptions options;
   options.force = a.force;
@@ -84,11 +108,15 @@ int run_export(const ExportArgs& a) {
       !a.out.empty() ? a.out : std::filesystem::path(a.design_files.front()).stem().string() + "." + a.format;
   check_output_path(out, "--out");
   refuse_same_file(out, a.design_files, "--out");
-  const ExportSummary summary = a.format == "stl" ? export_stl(designs.front(), options, db, out, a.ascii)
-                                                  : export_3mf(designs, options, db, out);
+  if (a.format == "3mf" && designs.size() == 1 && !designs.front().fin.voxel_field.empty())
+    return run_voxel_levels_export(designs.front(), db, options.tab, out);
+  const bool plate_stl = a.format == "stl" && designs.size() > 1;  // one file per fin and material
+  const ExportSummary summary = plate_stl           ? export_plate_stl(designs, options, db, out, a.ascii)
+                                : a.format == "stl" ? export_stl(designs.front(), options, db, out, a.ascii)
+                                                    : export_3mf(designs, options, db, out);
   for (const auto& w : summary.warnings) std::cerr << "warning: " << w << '\n';
   for (const auto& b : summary.bodies) std::cout << b << '\n';
-  std::cout << "wrote " << out << '\n';
+  if (!plate_stl) std::cout << "wrote " << out << '\n';
   return 0;
 }
 
@@ -98,7 +126,9 @@ void register_export(CLI::App& app, int& status) {
   auto a = std::make_shared<ExportArgs>();
   CLI::App* c = app.add_subcommand(
       "export",
-      "Write a printable mesh: STL (one solid) or 3MF (blade and tab bodies with materials; a plate).");
+      "Write a printable mesh: STL (one solid, and one file per material beside it; several designs: one "
+      "file per fin and material, placed as on the plate) or 3MF (blade and tab bodies with materials; a "
+      "plate).");
   c->add_option("designs", a->design_files, "design files (JSON), bound to a material for 3MF")->required();
   c->add_option(
       "--format", a->format,
@@ -111,7 +141,8 @@ void register_export(CLI::App& app, int& status) {
   c->add_option("--tab-length", a->tab_length, "root tab length along the chord [default: 10mm]");
   c->add_option("--tab-thickness", a->tab_thickness, "root tab thickness [default: 3mm]");
   c->add_option("--tab-material", a->tab_material, "tab material code [default: the printer's, RGD835]");
-  c->add_option("--out", a->out, "file to write [default: DESIGN.stl or DESIGN.3mf here]");
+  c->add_option("--out", a->out,
+                "file to write, or the stem of a plate's STLs [default: DESIGN.stl or DESIGN.3mf here]");
   c->add_flag("--force", a->force, "write despite printability violations (each is still warned about)");
   add_database_flags(*c, a->database);
   c->footer("Exit status: 0 written, 2 bad input or a printability violation (nothing written).");

@@ -8,6 +8,7 @@
 #include "cli/commands.h"
 #include "core/files.h"
 #include "core/json_reader.h"
+#include "core/progress.h"
 #include "core/units.h"
 #include "materials/material_match.h"
 #include "sim/design_io.h"
@@ -26,6 +27,7 @@ struct MaterialsArgs {
   MatchOptions match;
   std::string seed = "1";
   std::string rank = "stiffness";
+  bool quiet = false;
   // apply
   std::string material, out;
   bool keep_stiffness = false;
@@ -144,6 +146,9 @@ int run_match(MaterialsArgs a) {
     at_target.fin.material.youngs_modulus_pa = target;
     MatchOptions options = a.match;
     options.fastest = a.rank == "speed";
+    ProgressMeter meter("match", "simulations", stderr_progress_sink());  // stderr: stdout keeps the table
+    const BatchProgress progress = std::ref(meter);
+    if (!a.quiet) options.progress = &progress;
     predict_matches(db, at_target, options, report);
   }
   if (report.matches.size() > static_cast<std::size_t>(a.top)) report.matches.resize(a.top);
@@ -233,6 +238,7 @@ void register_materials(CLI::App& app, int& status) {
                     "stiffness: the K-matched thickness, nearest stiffness first; speed: each material at "
                     "its fastest printable thickness, fastest first (needs --design) [default: stiffness]");
   match->add_flag("--json", a->json, "print JSON: target_modulus_mpa and matches");
+  match->add_flag("--quiet", a->quiet, "no progress lines on stderr");
   match->callback([a, &status] { status = guarded([&] { return run_match(*a); }); });
 
   CLI::App* apply = c->add_subcommand("apply", "Bind a design to a material; write the printable design.");

@@ -30,13 +30,13 @@ int run_run(const RunArgs& a) {
   if (a.resume && a.overwrite) throw finforge::InputError("--overwrite: given with --resume (expected one)");
   options.make_backend = cluster_backend();
   options.on_progress = [](const std::string& line) { std::cerr << line << std::endl; };
-  if (!a.quiet) options.on_evolution_progress = [](const std::string& line) { std::cerr << line << '\n'; };
+  if (!a.quiet) options.on_step_progress = [](const std::string& line) { std::cerr << line << '\n'; };
   const PipelineResult r = run_pipeline(pipeline, options);
   for (const auto& w : r.warnings) std::cerr << "warning: " << w << '\n';
   std::cout << "stages run: " << r.stages_run.size()
             << ", skipped (done earlier): " << r.stages_skipped.size() << '\n'
             << "printable design: " << a.out_dir << "/match/printable_design.json\n"
-            << "meshes: " << a.out_dir << "/export/{fin.stl,fin.3mf,trial_set.3mf}\n"
+            << "meshes: " << a.out_dir << "/export/{fin.stl,fin.3mf,trial_set.3mf} and per-material STLs\n"
             << "trial sheet: " << a.out_dir << "/trials/sheet.html\n"
             << "report: " << r.report_path << '\n';
   return 0;
@@ -53,7 +53,8 @@ void register_run(CLI::App& app, int& status) {
                 "(examples/pipeline_default.json)");
   c->add_option("--out", a->out_dir, "output folder [default: finforge_run]");
   c->add_flag("--resume", a->resume, "start again at the first stage not done (after a failure or a kill)");
-  c->add_flag("--quiet", a->quiet, "no per-generation progress");
+  c->add_flag("--quiet", a->quiet,
+              "no progress lines within a stage (the evolution's generations, the match's simulations)");
   c->add_flag("--overwrite", a->overwrite, "start again in a folder that holds an earlier run");
   add_database_flags(*c, a->database);
   c->footer(

@@ -7,6 +7,7 @@
 #include "cli/cli_common.h"
 #include "cli/commands.h"
 #include "core/json_reader.h"
+#include "core/progress.h"
 #include "core/svg_plot.h"
 #include "sim/sweep.h"
 
@@ -18,13 +19,17 @@ struct SweepArgs {
   DesignFlags flags;
   DatabaseFlags database;
   int threads = 0;
+  bool quiet = false;
 };
 
 int run_sweep(const SweepArgs& a, SweepModel model) {
   if (!a.out.empty()) check_output_path(a.out, "--out");
   const FinDesign base = resolve_design(a.design_file, a.flags, *load_database(a.database));
-  const ModulusSweep sweep =
-      sweep_modulus(base, parse_modulus_range(a.sweep, "--sweep-modulus"), model, a.threads);
+  // Progress on stderr (stdout may be the CSV).
+  ProgressMeter meter(model == SweepModel::kSimulation ? "sweep" : "model", "moduli", stderr_progress_sink());
+  const BatchProgress progress = std::ref(meter);
+  const ModulusSweep sweep = sweep_modulus(base, parse_modulus_range(a.sweep, "--sweep-modulus"), model,
+                                           a.threads, a.quiet ? nullptr : &progress);
   if (!a.out.empty()) {
     write_file_atomically(a.out, sweep_csv(sweep));
     write_file_atomically(std::filesystem::path(a.out).replace_extension(".svg").string(),
@@ -43,6 +48,7 @@ void add_common(CLI::App* c, SweepArgs& a) {
   c->add_option("--sweep-modulus", a.sweep, "FROM:TO:STEP, e.g. 0.05GPa:5GPa:0.05GPa")->required();
   c->add_option("--out", a.out, "CSV file (a figure is written beside it as .svg); omitted: CSV on stdout");
   c->add_option("--threads", a.threads, "worker threads [default: all cores]");
+  c->add_flag("--quiet", a.quiet, "no progress lines on stderr");
 }
 
 }  // namespace

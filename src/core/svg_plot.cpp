@@ -44,6 +44,7 @@ namespace {
 // The plot area in pixels and the data range it shows.
 struct Frame {
   double left = 70, right = 20, top = 40, bottom = 55;
+  bool slanted_categories = false;  // category labels too long to sit side by side: drawn at 45 degrees
   double w = 0, h = 0;
   double x_lo = 0, x_hi = 1, y_lo = 0, y_hi = 1;  // x in plotted units (log10 when log_x)
   bool log_x = false;
@@ -56,6 +57,13 @@ struct Frame {
 Frame frame_for(const PlotSpec& spec) {
   Frame f;
   f.log_x = spec.log_x;
+  std::size_t longest = 0;
+  for (const std::string& c : spec.x_categories) longest = std::max(longest, c.size());
+  constexpr double kCharWidth = 7.0;  // px at the charts' 12 px sans-serif, a little generous
+  if (spec.x_categories.size() * (longest + 1) * kCharWidth > spec.width - f.left - f.right) {
+    f.slanted_categories = true;
+    f.bottom += 0.71 * longest * kCharWidth;  // the slanted label's height
+  }
   f.w = spec.width - f.left - f.right;
   f.h = spec.height - f.top - f.bottom;
   double x_lo = std::numeric_limits<double>::infinity(), x_hi = -x_lo, y_lo = x_lo, y_hi = -x_lo;
@@ -99,10 +107,15 @@ void draw_axes(std::ostream& o, const PlotSpec& spec, const Frame& f) {
       << "\" text-anchor=\"end\">" << (std::abs(y) < 1e-12 ? 0.0 : y) << "</text>\n";
   }
   if (!spec.x_categories.empty()) {
-    for (std::size_t i = 0; i < spec.x_categories.size(); ++i)
-      o << "<text x=\"" << f.left + (static_cast<double>(i) - f.x_lo) / (f.x_hi - f.x_lo) * f.w << "\" y=\""
-        << f.top + f.h + 16 << "\" text-anchor=\"middle\">" << xml_escape(spec.x_categories[i])
-        << "</text>\n";
+    for (std::size_t i = 0; i < spec.x_categories.size(); ++i) {
+      const double x = f.left + (static_cast<double>(i) - f.x_lo) / (f.x_hi - f.x_lo) * f.w;
+      if (f.slanted_categories)
+        o << "<text transform=\"translate(" << x + 4 << "," << f.top + f.h + 12
+          << ") rotate(-45)\" text-anchor=\"end\">" << xml_escape(spec.x_categories[i]) << "</text>\n";
+      else
+        o << "<text x=\"" << x << "\" y=\"" << f.top + f.h + 16 << "\" text-anchor=\"middle\">"
+          << xml_escape(spec.x_categories[i]) << "</text>\n";
+    }
   } else if (spec.log_x) {
     for (double d = std::floor(f.x_lo); d <= std::ceil(f.x_hi); d += 1.0) {
       if (d < f.x_lo - 1e-9 || d > f.x_hi + 1e-9) continue;

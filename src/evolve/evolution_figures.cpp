@@ -1,5 +1,7 @@
 #include "evolve/evolution_figures.h"
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -25,6 +27,15 @@ ValueAxis value_axis(const ExperimentDef& e) {
   return {e.objectives.size(), first.maximise ? 1.0 : -1.0, first.column};
 }
 
+// The materials a material gene picks from, softest first; empty for any other gene.
+const std::vector<FinMaterial>& material_choices(const ExperimentDef& e, const std::string& gene) {
+  static const std::vector<FinMaterial> none;
+  if (gene == "material") return e.materials;
+  if (gene.rfind("band_", 0) == 0 && gene.size() > 9 && gene.substr(gene.size() - 9) == "_material")
+    return e.band_materials;
+  return none;
+}
+
 // One scatter per gene: every valid evaluation's value against that gene.
 void write_landscapes(const ExperimentDef& e, const std::vector<std::vector<double>>& rows,
                       const std::string& value_label, const std::filesystem::path& dir) {
@@ -33,13 +44,17 @@ void write_landscapes(const ExperimentDef& e, const std::vector<std::vector<doub
   const std::size_t stride = std::max<std::size_t>(1, rows.size() / 20000);
   for (std::size_t g = 0; g < n_genes; ++g) {
     PlotSeries points{"", {}, {}, {}, "#2ca02c", false, 1.6, 0.35};
+    PlotSpec spec;
+    // A material gene's axis is the materials it picks, by code, as apply_genes picks them.
+    const std::vector<FinMaterial>& picks = material_choices(e, e.genes[g].name);
+    for (const FinMaterial& m : picks) spec.x_categories.push_back(m.code);
+    const double last = static_cast<double>(picks.size()) - 1;
     for (std::size_t i = 0; i < rows.size(); i += stride) {
-      points.x.push_back(rows[i][g]);
+      points.x.push_back(picks.empty() ? rows[i][g] : std::clamp(std::floor(rows[i][g]), 0.0, last));
       points.y.push_back(rows[i][n_genes]);
     }
-    PlotSpec spec;
     spec.title = "Fitness landscape: " + e.genes[g].name;
-    spec.x_label = e.genes[g].name;
+    spec.x_label = picks.empty() ? e.genes[g].name : e.genes[g].name + " (softest to stiffest)";
     spec.y_label = value_label;
     spec.series = {points};
     write_file_atomically((dir / ("landscape_" + e.genes[g].name + ".svg")).string(), render_svg(spec));

@@ -80,9 +80,6 @@ void validate_refinement(const ExperimentDef& e) {
   if (f.max_segments < e.design.fin.segments || f.max_segments > 50)
     reject("refine.max_segments", std::to_string(f.max_segments),
            std::to_string(e.design.fin.segments) + " (the design's segments) .. 50");
-  if (e.algorithm == AlgorithmKind::kNsga2)
-    throw InputError(
-        "refine: given with nsga2 (expected genetic, hill_climber or cmaes: a front is not refined yet)");
 }
 
 // The design field a gene of this name sets (fin and gait rows marked as genes); nullptr for others.
@@ -136,6 +133,8 @@ void validate(const ExperimentDef& e) {
       std::any_of(e.genes.begin(), e.genes.end(), [](auto& g) { return g.name == "height_cm"; });
   if (e.printable) validate_printable(e);
   if (e.fixed_area_m2 < 0) reject("fixed_area_cm2", str(e.fixed_area_m2 * 1e4), ">= 0");
+  if (!(e.min_root_span_m >= 0 && e.min_root_span_m < 1.0))
+    reject("min_root_span_mm", str(e.min_root_span_m * 1e3), "0 .. 1000");
   const bool has_spans =
       std::any_of(e.genes.begin(), e.genes.end(), [](auto& g) { return g.name.rfind("span_", 0) == 0; });
   if (e.fixed_area_m2 > 0 && !has_length && !has_spans)
@@ -247,6 +246,7 @@ ExperimentDef experiment_from_json(const nlohmann::json& document, const std::st
                            "mean_speed, steady_speed or speed_lower_bound", e.fitness);
   read_genes(r, e);
   r.number("fixed_area_cm2", e.fixed_area_m2, 1e-4);
+  r.number("min_root_span_mm", e.min_root_span_m, 1e-3);
   read_printable(r, e);
   read_algorithm_settings(r, e);
   read_base_design(r, source, base_dir, e);
@@ -280,6 +280,7 @@ nlohmann::json experiment_to_json(const ExperimentDef& e) {
     j["genes"].push_back(
         {{"name", g.name}, {"min", g.min}, {"max", g.max}, {"mutation_variance", g.mutation_variance}});
   if (e.fixed_area_m2 > 0) j["fixed_area_cm2"] = e.fixed_area_m2 * 1e4;
+  if (e.min_root_span_m > 0) j["min_root_span_mm"] = e.min_root_span_m * 1e3;  // absent: earlier bytes
   if (!e.resins.empty()) j["resins"] = e.resins;
   if (e.printable) {
     j["printable"] = true;
@@ -311,6 +312,23 @@ FinDesign apply_genes(const ExperimentDef& e, const Genes& genes) {
   apply_graded_genes(e, genes, d);
   if (e.fixed_area_m2 > 0 && d.fin.length_m > 0) d.fin.height_m = e.fixed_area_m2 / d.fin.length_m;
   return d;
+}
+
+RootSpanRange root_span_range(const ExperimentDef& e) {
+  // The root narrows as span_0 and the height fall, and, under a fixed area, as the later control spans
+  // and the length grow; no other gene moves it. The two corners of the gene box bound it.
+  const auto corner = [&](bool narrow) {
+    Genes genes;
+    for (const GeneDef& g : e.genes) {
+      const bool widens = g.name == "span_0_cm" || g.name == "height_cm";
+      const bool narrows = g.name == "length_cm" || (g.name.rfind("span_", 0) == 0 && !widens);
+      genes.push_back(widens    ? (narrow ? g.min : g.max)
+                      : narrows ? (narrow ? g.max : g.min)
+                                : 0.5 * (g.min + g.max));
+    }
+    return span_at(apply_genes(e, genes).fin, 0.0);
+  };
+  return {corner(true), corner(false)};
 }
 
 std::vector<GeneBounds> FinProblem::bounds() const {
@@ -375,6 +393,7 @@ Evaluation FinProblem::evaluate(const Genes& genes) const {
   } catch (const InputError&) {
     return {0.0, false};  // e.g. a modulus of exactly 0 at the bound
   }
+  if (span_at(design.fin, 0.0) < experiment_.min_root_span_m) return {0.0, false};  // the tab's holes
   const SimulationResult r = simulate(make_model(design));
   if (!r.valid) return {0.0, false};
   if (objective_count() == 1) {

@@ -90,6 +90,9 @@ struct ExperimentDef {
   FitnessKind fitness = FitnessKind::kMeanSpeed;
   std::vector<GeneDef> genes;
   double fixed_area_m2 = 0.0;  // > 0: height follows length
+  // > 0: a fin narrower at the root is infeasible (an invalid evaluation): the root tab's hole row must
+  // fit it. The pipeline sets it from export.holes.
+  double min_root_span_m = 0.0;
   bool printable = false;
   std::vector<FinMaterial> materials;       // printable: softest first (the database's, with ranges)
   std::vector<std::string> resins;          // graded fins: the two base resins (graded_genome.h)
@@ -114,6 +117,14 @@ void validate(const ExperimentDef& experiment);
 
 // The design that a genome stands for: the base design with each gene applied (then the fixed area).
 FinDesign apply_genes(const ExperimentDef& experiment, const Genes& genes);
+
+// The narrowest and the widest root span the experiment's genomes can give, m: what a tab's hole row is
+// checked against before an evolution is run.
+struct RootSpanRange {
+  double narrowest_m = 0.0;
+  double widest_m = 0.0;
+};
+RootSpanRange root_span_range(const ExperimentDef& experiment);
 
 // Fitness = the chosen speed in cm/s; an invalid design or a diverged run is an invalid evaluation.
 // NSGA-II experiments: the objectives too, each maximised (minimised ones negated), fitness the first.

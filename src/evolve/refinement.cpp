@@ -6,7 +6,10 @@
 #include <memory>
 
 #include "evolve/experiment.h"
+#include "evolve/objectives.h"
 #include "optim/batch_evaluator.h"
+#include "optim/nsga2.h"
+#include "optim/pareto.h"
 
 namespace finforge {
 
@@ -26,9 +29,10 @@ std::vector<int> refinement_ladder(int segments, int max_segments) {
 
 namespace {
 
-// The run's best distinct genomes on the coarse chain, best first (valid ones only).
-std::vector<Individual> top_of(const Population& p, int top) {
-  std::vector<Individual> sorted = p.members;
+// The run's best distinct genomes on the coarse chain, best first (valid ones only); with several
+// objectives, from its first front: a dominated design is not a candidate however good its first objective.
+std::vector<Individual> top_of(const Population& p, int top, bool front) {
+  std::vector<Individual> sorted = front ? first_front(p) : p.members;
   std::stable_sort(sorted.begin(), sorted.end(), [](const Individual& a, const Individual& b) {
     return better(a.evaluation, b.evaluation);
   });
@@ -42,10 +46,27 @@ std::vector<Individual> top_of(const Population& p, int top) {
   return out;
 }
 
-// Doubling the chain moved the fitness by at most the tolerance (relative to the finer figure).
+// Doubling the chain moved the fitness, and every objective, by at most the tolerance (relative to the
+// finer figure).
 bool settled(const Evaluation& coarser, const Evaluation& finer, double tolerance) {
   if (!coarser.valid || !finer.valid) return false;
-  return std::abs(finer.fitness - coarser.fitness) <= tolerance * std::abs(finer.fitness);
+  const auto close = [&](double a, double b) { return std::abs(b - a) <= tolerance * std::abs(b); };
+  if (!close(coarser.fitness, finer.fitness) || coarser.objectives.size() != finer.objectives.size())
+    return false;
+  for (std::size_t k = 0; k < finer.objectives.size(); ++k)
+    if (!close(coarser.objectives[k], finer.objectives[k])) return false;
+  return true;
+}
+
+// NSGA-II: which of a run's candidates no other refined candidate of that run dominates.
+void mark_refined_fronts(std::vector<RefinedCandidate>& candidates) {
+  for (RefinedCandidate& c : candidates) {
+    c.on_refined_front = c.refined.valid;
+    for (const RefinedCandidate& other : candidates)
+      if (&other != &c && other.run == c.run && other.refined.valid &&
+          dominates(other.refined.objectives, c.refined.objectives))
+        c.on_refined_front = false;
+  }
 }
 
 }  // namespace
@@ -55,8 +76,9 @@ std::vector<RefinedCandidate> refine_candidates(const ExperimentDef& e,
                                                 const std::vector<int>& run_ids, int threads,
                                                 long& simulations) {
   std::vector<RefinedCandidate> candidates;
+  const bool fronts = FinProblem(e).objective_count() > 1;
   for (std::size_t r = 0; r < populations.size(); ++r) {
-    const std::vector<Individual> top = top_of(*populations[r], e.refine.top);
+    const std::vector<Individual> top = top_of(*populations[r], e.refine.top, fronts);
     for (std::size_t k = 0; k < top.size(); ++k)
       candidates.push_back({run_ids[r], static_cast<int>(k), top[k], {}, false, 0, {}});
   }
@@ -87,6 +109,7 @@ std::vector<RefinedCandidate> refine_candidates(const ExperimentDef& e,
                     settled(c.ladder[n - 2].evaluation, c.ladder[n - 1].evaluation, e.refine.tolerance);
     }
   }
+  if (fronts) mark_refined_fronts(candidates);
   return candidates;
 }
 
@@ -110,14 +133,32 @@ int ranking_flips(const std::vector<RefinedCandidate>& candidates) {
   return flips;
 }
 
+namespace {
+
+// NSGA-II: an evaluation's objectives in their units, by column name; null when invalid.
+nlohmann::json objectives_json(const ExperimentDef& e, const Evaluation& evaluation) {
+  if (!evaluation.valid) return nullptr;
+  nlohmann::json out = nlohmann::json::object();
+  const std::vector<double> values = objectives_in_units(e, evaluation);
+  for (std::size_t k = 0; k < values.size(); ++k) out[objective_info(e.objectives[k]).column] = values[k];
+  return out;
+}
+
+}  // namespace
+
 nlohmann::json refinement_to_json(const ExperimentDef& e, const std::vector<RefinedCandidate>& candidates) {
+  const bool fronts = FinProblem(e).objective_count() > 1;
   nlohmann::json list = nlohmann::json::array();
+  int left_front = 0;
   for (const RefinedCandidate& c : candidates) {
     nlohmann::json ladder = nlohmann::json::array();
-    for (const RefinedRung& rung : c.ladder)
+    for (const RefinedRung& rung : c.ladder) {
       ladder.push_back({{"segments", rung.segments},
                         {"fitness_cm_s", rung.evaluation.valid ? nlohmann::json(rung.evaluation.fitness)
                                                                : nlohmann::json(nullptr)}});
+      if (fronts) ladder.back()["objectives"] = objectives_json(e, rung.evaluation);
+    }
+    left_front += c.on_refined_front ? 0 : 1;
     list.push_back(
         {{"run", c.run},
          {"coarse_rank", c.coarse_rank},
@@ -126,13 +167,20 @@ nlohmann::json refinement_to_json(const ExperimentDef& e, const std::vector<Refi
          {"converged", c.converged},
          {"segments", c.segments},
          {"fitness_cm_s", c.refined.valid ? nlohmann::json(c.refined.fitness) : nlohmann::json(nullptr)}});
+    if (fronts) {
+      list.back()["coarse_objectives"] = objectives_json(e, c.coarse.evaluation);
+      list.back()["objectives"] = objectives_json(e, c.refined);
+      list.back()["on_refined_front"] = c.on_refined_front;
+    }
   }
-  return {{"top", e.refine.top},
-          {"tolerance", e.refine.tolerance},
-          {"max_segments", e.refine.max_segments},
-          {"hydro_forces", "distributed"},
-          {"ranking_flips", ranking_flips(candidates)},
-          {"candidates", list}};
+  nlohmann::json out = {{"top", e.refine.top},
+                        {"tolerance", e.refine.tolerance},
+                        {"max_segments", e.refine.max_segments},
+                        {"hydro_forces", "distributed"},
+                        {"ranking_flips", ranking_flips(candidates)},
+                        {"candidates", list}};
+  if (fronts) out["left_the_front"] = left_front;  // coarse front members a refined one dominates
+  return out;
 }
 
 }  // namespace finforge

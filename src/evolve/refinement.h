@@ -4,9 +4,10 @@
 // those converged figures are reported.
 //
 // Experiment file: "refine": {"top": 3, "tolerance": 0.005, "max_segments": 48}
-//   top           designs per run re-simulated (the run's best coarse fitnesses, distinct genomes); 0: off
-//   tolerance     converged when two doublings of the segments in a row each move the fitness by at most
-//                 this fraction
+//   top           designs per run re-simulated (the run's best coarse fitnesses, distinct genomes; NSGA-II:
+//                 members of the run's first front, best first objective first); 0: off
+//   tolerance     converged when two doublings of the segments in a row each move the fitness (NSGA-II:
+//                 every objective) by at most this fraction
 //   max_segments  the finest chain tried (<= 50); a design not converged there is reported there, flagged
 #pragma once
 
@@ -39,6 +40,8 @@ struct RefinedCandidate {
   bool converged = false;
   int segments = 0;    // the last rung's
   Evaluation refined;  // at the last rung
+  // NSGA-II: no other refined candidate of the run dominates it (a coarse front member can fall behind).
+  bool on_refined_front = true;
 };
 
 // The experiment as simulated on `segments` segments with distributed forces: what a refined figure is.

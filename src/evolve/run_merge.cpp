@@ -56,6 +56,8 @@ void merge_refinement(const nlohmann::json& task, nlohmann::json& merged) {
   }
   for (const auto& c : task.at("candidates")) merged["candidates"].push_back(c);
   merged["ranking_flips"] = merged.at("ranking_flips").get<int>() + task.at("ranking_flips").get<int>();
+  if (task.contains("left_the_front"))  // NSGA-II: fronts are per run, so their counts add
+    merged["left_the_front"] = merged.at("left_the_front").get<int>() + task.at("left_the_front").get<int>();
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 #include "core/error.h"
 #include "core/json_reader.h"
 #include "core/output_lock.h"
+#include "core/progress.h"
 #include "core/thread_pool.h"
 #include "evolve/evolution_runner.h"
 #include "pipeline/number_text.h"
@@ -118,7 +119,7 @@ void stage_evolve(const PipelineDef& p, const PipelineOptions& o, const fs::path
   e.resume = o.resume && fs::exists(dir / "evolve" / "checkpoint.json");
   e.overwrite = o.overwrite;
   e.make_backend = o.make_backend;
-  if (o.on_evolution_progress)
+  if (o.on_step_progress)
     e.on_generation = [&](const EvolutionProgress& g) {
       // The rate and the time left, as `evolve` prints them.
       const double rate = g.elapsed_s > 0 ? g.evaluations_done / g.elapsed_s : 0.0;
@@ -128,7 +129,7 @@ void stage_evolve(const PipelineDef& p, const PipelineOptions& o, const fs::path
         << g.evaluations_total << " evaluations, " << std::fixed << std::setprecision(0) << rate
         << " eval/s, " << left << " s left, best " << std::defaultfloat << str(g.best_fitness_cm_s)
         << " cm/s";
-      o.on_evolution_progress(s.str());
+      o.on_step_progress(s.str());
     };
   run_evolution(p.experiment, e);
 }
@@ -170,7 +171,8 @@ void record_graded_bands(const MaterialDatabase& db, const FinDesign& best, cons
   write_design_file((dir / "match" / "printable_design.json").string(), printable);
 }
 
-void stage_match(const PipelineDef& p, const fs::path& dir, std::vector<std::string>& warnings) {
+void stage_match(const PipelineDef& p, const PipelineOptions& o, const fs::path& dir,
+                 std::vector<std::string>& warnings) {
   const MaterialDatabase& db = *p.database;
   const FinDesign best = read_design_file((dir / "evolve" / "best_design.json").string(), &db);
   if (is_graded(best.fin)) {
@@ -180,6 +182,10 @@ void stage_match(const PipelineDef& p, const fs::path& dir, std::vector<std::str
   MatchReport report = rank_materials(db, best.fin.material.youngs_modulus_pa);
   MatchOptions options = p.match;
   options.threads = p.threads;
+  ProgressMeter meter("  match", "simulations",
+                      [&](const std::string& line, bool) { o.on_step_progress(line); });
+  const BatchProgress progress = std::ref(meter);
+  if (o.on_step_progress) options.progress = &progress;
   predict_matches(db, best, options, report);
   if (!report.warning.empty()) warnings.push_back("match: " + report.warning);
   // The first in the ranking that prints at its stiffness-matched thickness, else the first (ranked by
@@ -200,9 +206,17 @@ void stage_match(const PipelineDef& p, const fs::path& dir, std::vector<std::str
             : std::string("the thickness that keeps its stiffness K = E d h^3/(12 l)"))
     << (pick.thickness_warning.empty() ? "" : " as near as the printer allows") << ".";
   printable.description = d.str();
+  // The report's "what printing costs": the fastest grade at the design's own thickness, beside the pick.
+  const GradeAtThickness own = fastest_at_design_thickness(db, best, options, report);
   if (report.matches.size() > static_cast<std::size_t>(p.match_top)) report.matches.resize(p.match_top);
   nlohmann::json j = match_report_to_json(report);
   j["chosen"] = pick.material->code;
+  j["at_design_thickness"] = {{"thickness_mm", own.thickness_m * 1e3}};
+  if (own.material != nullptr)
+    j["at_design_thickness"].update(
+        {{"code", own.material->code}, {"name", own.material->name}, {"speed_cm_s", own.speed_cm_s}});
+  else
+    j["at_design_thickness"].update({{"prints", false}, {"why_not", own.why_not}});
   fs::create_directories(dir / "match");
   write_file_atomically((dir / "match" / "matches.json").string(), j.dump(2) + "\n");
   write_design_file((dir / "match" / "printable_design.json").string(), printable);
@@ -296,8 +310,9 @@ void warn_of_root_strain(const MaterialDatabase& db, const FinDesign& printable,
                      " %): a root bent so far for thousands of beats may tear; a thinner plate strains less");
 }
 
-// fin.stl, fin.3mf, and the trial plate: trial_set.3mf when both fins print in one job, else one
-// trial_set_jobN.3mf per job the printer needs.
+// fin.stl (with its per-material files), fin.3mf, and the trial plate: trial_set.3mf when both fins
+// print in one job, else one trial_set_jobN.3mf per job the printer needs; each plate also as one STL per
+// fin and material (trial_set_<CODE-OR-NAME>_<MATERIAL>.stl), the Objet Studio way.
 void stage_export(const PipelineDef& p, const fs::path& dir, std::vector<std::string>& warnings) {
   const MaterialDatabase& db = *p.database;
   const FinDesign printable = read_design_file((dir / "match" / "printable_design.json").string(), &db);
@@ -315,8 +330,14 @@ void stage_export(const PipelineDef& p, const fs::path& dir, std::vector<std::st
   options.object_names = p.trials.blind ? blind_codes(trial.size(), p.trials.seed)
                                         : std::vector<std::string>{"printable_design", "reference_design"};
   const auto jobs = split_into_jobs(trial, options, db);
+  const auto plate_files = [&](const std::vector<FinDesign>& plate, const ExportOptions& o,
+                               const std::string& stem) {
+    keep(export_3mf(plate, o, db, (dir / "export" / (stem + ".3mf")).string()));
+    // The same checks as the 3MF's, so its warnings would only repeat them.
+    export_plate_stl(plate, o, db, (dir / "export" / (stem + ".stl")).string(), false);
+  };
   if (jobs.size() == 1) {
-    keep(export_3mf(trial, options, db, (dir / "export" / "trial_set.3mf").string()));
+    plate_files(trial, options, "trial_set");
   } else {
     for (std::size_t j = 0; j < jobs.size(); ++j) {
       std::vector<FinDesign> plate;
@@ -324,8 +345,7 @@ void stage_export(const PipelineDef& p, const fs::path& dir, std::vector<std::st
       named.object_names.clear();
       for (const std::size_t i : jobs[j])
         plate.push_back(trial[i]), named.object_names.push_back(options.object_names[i]);
-      keep(export_3mf(plate, named, db,
-                      (dir / "export" / ("trial_set_job" + std::to_string(j + 1) + ".3mf")).string()));
+      plate_files(plate, named, "trial_set_job" + std::to_string(j + 1));
     }
     warnings.push_back("export: the trial fins need more resins than the " + db.printer().name +
                        " loads at once: " + std::to_string(jobs.size()) +
@@ -406,7 +426,7 @@ PipelineResult run_pipeline(const PipelineDef& p, const PipelineOptions& o) {
     std::vector<std::string> warnings;
     try {
       if (stage == "evolve") stage_evolve(p, o, dir);
-      if (stage == "match") stage_match(p, dir, warnings);
+      if (stage == "match") stage_match(p, o, dir, warnings);
       if (stage == "export") stage_export(p, dir, warnings);
       if (stage == "trials") stage_trials(p, dir, warnings);
       if (stage == "report")

@@ -62,8 +62,9 @@ struct PipelineOptions {
   std::string out_dir = "finforge_run";
   bool resume = false;     // skip the stages DIR/pipeline_state.json marks done; carry on a cut evolution
   bool overwrite = false;  // start again in a folder that holds an earlier run (finforge's own files only)
-  std::function<void(const std::string& line)> on_progress;            // one line per stage start and end
-  std::function<void(const std::string& line)> on_evolution_progress;  // per generation
+  std::function<void(const std::string& line)> on_progress;  // one line per stage start and end
+  // Progress within a long stage: the evolution's generations, the match's simulations.
+  std::function<void(const std::string& line)> on_step_progress;
   std::function<ComputeBackend(const ExperimentDef&, const Problem&)> make_backend;  // see EvolutionOptions
 };
 

@@ -8,6 +8,7 @@
 #include "core/error.h"
 #include "core/files.h"
 #include "core/json_reader.h"
+#include "export/fin_mesh.h"
 #include "pipeline/number_text.h"
 #include "pipeline/pipeline.h"
 
@@ -81,6 +82,21 @@ void validate_stage_settings(const PipelineDef& p, const std::string& source) {
   } catch (const InputError& e) {
     throw InputError(source + ": trials: " + e.what());
   }
+}
+
+// The tab's holes must fit the evolved fin's root: refused at once when no genome's root can hold them,
+// else the evolution counts a narrower root as infeasible, instead of failing at export after it.
+void fit_roots_to_holes(PipelineDef& p, const std::string& source) {
+  const TabDef& tab = p.export_options.tab;
+  if (!tab.enabled || tab.hole_count == 0) return;
+  try {
+    validate_holes(root_span_range(p.experiment).widest_m, tab);
+  } catch (const InputError& e) {
+    throw InputError(source + ": export.holes: '" + p.holes + "': " + std::string(e.what()).substr(9) +
+                     ", the widest root the genome can evolve (expected fewer, smaller or closer holes, or " +
+                     "root genes that reach wider)");
+  }
+  p.experiment.min_root_span_m = std::max(p.experiment.min_root_span_m, root_span_for_holes_m(tab));
 }
 
 // "trials": the plan's settings and the reference fin.
@@ -170,6 +186,7 @@ PipelineDef pipeline_from_json(const nlohmann::json& doc, const std::string& sou
   if (p.threads < 0)
     throw InputError(r.field("threads") + ": " + std::to_string(p.threads) + " (expected >= 0)");
   validate_stage_settings(p, source);
+  fit_roots_to_holes(p, source);
   return p;
 }
 

@@ -338,6 +338,18 @@ void write_designs(std::ostream& o, const StageOutputs& s, const ReportFigures& 
     o << " The catalogue has no grade between Shore A95 and Shore D76 (roughly 40 to 900 MPa): a stiffness "
          "between them is printed as a thicker, heavier plate of a softer grade or a thinner one of a "
          "stiffer grade, and each moves the fin away from the evolved one.";
+  if (s.matches.contains("at_design_thickness")) {
+    const nlohmann::json& own = s.matches["at_design_thickness"];
+    o << " Kept at the design's own thickness, " << num(own["thickness_mm"].get<double>(), 3) << " mm, ";
+    if (own.contains("code")) {
+      const double v = own["speed_cm_s"].get<double>();
+      o << "the fastest grade is " << xml_escape(own["code"].get<std::string>()) << " ("
+        << xml_escape(own["name"].get<std::string>()) << "): " << num(v) << " cm/s ("
+        << (v >= evolved ? "+" : "") << num(100.0 * (v / evolved - 1.0), 3) << " %).";
+    } else {
+      o << "the fin does not print: it is " << xml_escape(own["why_not"].get<std::string>()) << ".";
+    }
+  }
   o << "</p>\n";
 }
 

@@ -110,10 +110,13 @@ std::vector<double> moduli_pa(const py::object& moduli_gpa, const py::object& mo
 
 // The sweep in chunks of a few points a thread, so Ctrl-C is seen between chunks. Each point is its own
 // simulation, so the chunked sweep gives the bytes of the whole one.
-py::dict sweep_design(const FinDesign& base, const std::vector<double>& moduli, SweepModel model,
-                      int threads) {
+// `progress`, when callable, is called between chunks with {"done": ..., "total": ...} (moduli).
+py::dict sweep_design(const FinDesign& base, const std::vector<double>& moduli, SweepModel model, int threads,
+                      const py::object& progress) {
   if (threads < 0)
     throw InputError("threads: " + std::to_string(threads) + " is out of range (expected >= 0)");
+  if (!progress.is_none() && !PyCallable_Check(progress.ptr()))
+    throw InputError("progress: not callable (expected a function taking one dict)");
   ModulusSweep all;
   without_gil([&] {
     const std::size_t chunk = 4 * static_cast<std::size_t>(resolve_thread_count(threads));
@@ -121,7 +124,13 @@ py::dict sweep_design(const FinDesign& base, const std::vector<double>& moduli, 
       const std::vector<double> part(moduli.begin() + i, moduli.begin() + std::min(moduli.size(), i + chunk));
       ModulusSweep s = sweep_modulus(base, part, model, threads);
       all.points.insert(all.points.end(), s.points.begin(), s.points.end());
-      with_gil([] {});
+      with_gil([&] {
+        if (progress.is_none()) return;
+        py::dict d;
+        d["done"] = all.points.size();
+        d["total"] = moduli.size();
+        progress(d);
+      });
     }
   });
   const auto n = static_cast<py::ssize_t>(all.points.size());
@@ -171,7 +180,8 @@ constexpr const char* kSweepDoc =
 Give the moduli as moduli_gpa (a sequence, GPa) or modulus_range ('FROM:TO:STEP' with units, e.g.
 '0.05GPa:5GPa:0.05GPa'). threads: 0 is every core; the numbers do not depend on it.
 Returns a dict of numpy arrays youngs_modulus_gpa, fin_stiffness_n_m (K = E d h^3/(12 l)), speed_cm_s
-(mean speed from rest), steady_speed_cm_s, valid, and best (the index of the fastest valid point).)";
+(mean speed from rest), steady_speed_cm_s, valid, and best (the index of the fastest valid point).
+progress: called every few points with a dict {"done": ..., "total": ...} (moduli); raise in it to stop.)";
 
 }  // namespace
 
@@ -235,21 +245,23 @@ void bind_sim(py::module_& m) {
       py::kw_only(), py::arg("database") = py::none(), py::arg("printer") = py::none(), kSimulateDoc);
   m.def(
       "sweep",
-      [](const py::object& design, const py::object& moduli_gpa, const py::object& modulus_range,
-         int threads) {
+      [](const py::object& design, const py::object& moduli_gpa, const py::object& modulus_range, int threads,
+         const py::object& progress) {
         return sweep_design(to_design(design), moduli_pa(moduli_gpa, modulus_range), SweepModel::kSimulation,
-                            threads);
+                            threads, progress);
       },
       py::arg("design") = py::none(), py::kw_only(), py::arg("moduli_gpa") = py::none(),
-      py::arg("modulus_range") = py::none(), py::arg("threads") = 0, kSweepDoc);
+      py::arg("modulus_range") = py::none(), py::arg("threads") = 0, py::arg("progress") = py::none(),
+      kSweepDoc);
   m.def(
       "model",
-      [](const py::object& design, const py::object& moduli_gpa, const py::object& modulus_range) {
-        return sweep_design(to_design(design), moduli_pa(moduli_gpa, modulus_range), SweepModel::kAnchored,
-                            1);
+      [](const py::object& design, const py::object& moduli_gpa, const py::object& modulus_range,
+         const py::object& progress) {
+        return sweep_design(to_design(design), moduli_pa(moduli_gpa, modulus_range), SweepModel::kAnchored, 1,
+                            progress);
       },
       py::arg("design") = py::none(), py::kw_only(), py::arg("moduli_gpa") = py::none(),
-      py::arg("modulus_range") = py::none(),
+      py::arg("modulus_range") = py::none(), py::arg("progress") = py::none(),
       "The anchored-body analytic model (the CLI's `finforge model`, the paper's Fig. 4): the same dict as "
       "sweep(), steady_speed_cm_s NaN.");
 }

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <iomanip>
+#include <mutex>
 #include <sstream>
 
 #include "core/files.h"
@@ -49,19 +50,24 @@ std::vector<double> parse_modulus_range(const std::string& spec, const std::stri
 }
 
 ModulusSweep sweep_modulus(const FinDesign& base, const std::vector<double>& moduli, SweepModel model,
-                           int threads) {
+                           int threads, const BatchProgress* progress) {
   ModulusSweep sweep{base, model, std::vector<SweepPoint>(moduli.size()), 0};
   std::vector<FinDesign> designs(moduli.size(), base);
   for (std::size_t i = 0; i < moduli.size(); ++i) designs[i].fin.material.youngs_modulus_pa = moduli[i];
   if (model == SweepModel::kSimulation) {
-    const std::vector<SimulationResult> results = simulate_all(designs, threads);
+    const std::vector<SimulationResult> results = simulate_all(designs, threads, nullptr, progress);
     for (std::size_t i = 0; i < moduli.size(); ++i)
       sweep.points[i] = {moduli[i], results[i].mean_speed_m_s * 100.0, results[i].steady_speed_m_s * 100.0,
                          results[i].valid};
   } else {
     ThreadPool pool(resolve_thread_count(threads));
+    std::mutex counting;
+    std::size_t done = 0;
     pool.parallel_for(moduli.size(), [&](std::size_t i) {
       sweep.points[i] = {moduli[i], predict_anchored(designs[i]).speed_m_s * 100.0, 0.0, true};
+      if (progress == nullptr) return;
+      const std::lock_guard<std::mutex> lock(counting);
+      (*progress)(++done, moduli.size());
     });
   }
   const auto& p = sweep.points;

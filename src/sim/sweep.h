@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/svg_plot.h"
+#include "sim/batch.h"
 #include "sim/fin_design.h"
 
 namespace finforge {
@@ -28,9 +29,10 @@ struct ModulusSweep {
   std::size_t best = 0;            // the fastest valid point (the first if none is valid)
 };
 
-// threads: 0 means every core. The points do not depend on it.
+// threads: 0 means every core. The points do not depend on it, nor on `progress` (called after each
+// modulus, as simulate_all calls it).
 ModulusSweep sweep_modulus(const FinDesign& base, const std::vector<double>& moduli, SweepModel model,
-                           int threads);
+                           int threads, const BatchProgress* progress = nullptr);
 
 // "youngs_modulus_gpa,fin_stiffness_n_m,speed_cm_s[,steady_speed_cm_s],valid", 10 significant digits.
 std::string sweep_csv(const ModulusSweep& sweep);

@@ -4,6 +4,7 @@
 #include <sys/mount.h>
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <chrono>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -67,9 +68,11 @@ TEST(Battery, AFullDiskKeepsTheEarlierStl) {
   const auto stl = (dir / "disk" / "fin.stl").string();
   const auto first = run_finforge("export " + design + " --format stl --no-tab --out " + stl);
   const std::string before = read_text(stl);
+  const auto material_stl = dir / "disk" / "fin_FLX9895-DM.stl";  // the blade's own file, beside it
+  const std::string material_before = read_text(material_stl);
   // With its drilled tab the fin is over a thousand triangles: more than the 40 kB disk holds.
   const auto full = run_finforge("export " + design + " --format stl --holes 2x2mm@10mm --out " + stl);
-  const std::string after = read_text(stl);
+  const std::string after = read_text(stl), material_after = read_text(material_stl);
   std::vector<std::string> left;
   for (const auto& e : fs::directory_iterator(dir / "disk")) left.push_back(e.path().filename().string());
   ::umount((dir / "disk").c_str());
@@ -78,7 +81,9 @@ TEST(Battery, AFullDiskKeepsTheEarlierStl) {
   EXPECT_NE(full.err.find("No space left on device"), std::string::npos) << full.err;
   EXPECT_EQ(full.out.find("wrote"), std::string::npos) << full.out;
   EXPECT_EQ(after, before);
-  EXPECT_EQ(left, std::vector<std::string>{"fin.stl"});  // no temporary
+  EXPECT_EQ(material_after, material_before);
+  std::sort(left.begin(), left.end());
+  EXPECT_EQ(left, (std::vector<std::string>{"fin.stl", "fin_FLX9895-DM.stl"}));  // no temporary
 }
 
 // 3. A 30 000-character hole pattern is refused, not recursed into (std::regex overflowed the stack).

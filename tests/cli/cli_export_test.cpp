@@ -43,13 +43,20 @@ TEST(CliExport, AVoxelStackOnAPrinterWithoutVoxelsIsRefusedAndOnTheJ850Written) 
                                      " --resins FLX2040,RGD875 --out " + (dir / "other").string());
   EXPECT_EQ(unloaded.status, 2);
   EXPECT_NE(unloaded.err.find("fin.voxel_field.resins"), std::string::npos) << unloaded.err;
-  // A voxel blend is no catalogue grade: a 3MF of it is refused, naming the field.
-  const auto mesh = run_finforge("export " + design + " --format 3mf --printer " + j850 + " --out " +
-                                 (dir / "v.3mf").string());
+  // The stack's folder has the same part as discrete levels; so does a 3MF of the fin on its own ...
+  EXPECT_TRUE(std::filesystem::exists(dir / "j850" / "levels.3mf"));
+  const auto levels = run_finforge("export " + design + " --format 3mf --printer " + j850 + " --out " +
+                                   (dir / "v.3mf").string());
+  ASSERT_EQ(levels.status, 0) << levels.err;
+  EXPECT_NE(levels.out.find("as levels (7 bands, phi in steps of 0.1)"), std::string::npos) << levels.out;
+  EXPECT_TRUE(std::filesystem::exists(dir / "v.3mf"));
+  // ... but a voxel blend is no catalogue grade: an STL of it is refused, naming the field.
+  const auto mesh = run_finforge("export " + design + " --format stl --printer " + j850 + " --out " +
+                                 (dir / "v.stl").string());
   EXPECT_EQ(mesh.status, 2);
   EXPECT_NE(mesh.err.find("fin.voxel_field: a voxel-graded fin prints as a voxel stack"), std::string::npos)
       << mesh.err;
-  EXPECT_FALSE(std::filesystem::exists(dir / "v.3mf"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "v.stl"));
 }
 
 TEST(CliExport, PlateOfSeveralDesignsIsOne3mf) {

@@ -74,6 +74,10 @@ TEST(CliRun, DefaultRunEndsWithConsistentOutputsAndAReportThatLoadsInABrowser) {
         "match/printable_design.json", "export/fin.stl", "export/fin.3mf", "export/trial_set.3mf",
         "trials/plan.json", "trials/plan.csv", "trials/sheet.html", "report.html"})
     EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
+  int plate_stls = 0;  // the trial plate as one STL per fin and material: a blade and a tab each
+  for (const auto& e : std::filesystem::directory_iterator(dir / "export"))
+    plate_stls += e.path().filename().string().rfind("trial_set_", 0) == 0 && e.path().extension() == ".stl";
+  EXPECT_EQ(plate_stls, 4);
   const auto printable = nlohmann::json::parse(read_text(dir / "match" / "printable_design.json"));
   const auto matches = nlohmann::json::parse(read_text(dir / "match" / "matches.json"));
   const std::string material = printable["fin"]["material"];
@@ -97,6 +101,14 @@ TEST(CliRun, DefaultRunEndsWithConsistentOutputsAndAReportThatLoadsInABrowser) {
   EXPECT_NE(report.find(material), std::string::npos);
   // What printing costs (evolved against printable speed) and what the clamp must survive.
   EXPECT_NE(report.find("What printing costs: the evolved fin is predicted to swim"), std::string::npos);
+  // ... and what the design's own thickness gives: the paper's 0.3 mm does not print on a Connex.
+  const auto& own = matches.at("at_design_thickness");
+  EXPECT_EQ(own.at("thickness_mm"),
+            nlohmann::json::parse(read_text(dir / "evolve" / "best_design.json"))["fin"]["thickness_mm"]);
+  EXPECT_EQ(own.value("why_not", ""), "thinner than the printer's minimum feature, 0.6 mm") << own.dump();
+  EXPECT_FALSE(own.at("prints").get<bool>());
+  EXPECT_NE(report.find("Kept at the design's own thickness, 0.3 mm, the fin does not print: it is thinner"),
+            std::string::npos);
   EXPECT_NE(report.find("Predicted peak bending strain at the clamp"), std::string::npos);
   EXPECT_NE(report.find("% elongation (the data sheet)"), std::string::npos);
   // The loaded FLX930 + RGD835 (examples/pipeline_default.json) jet the blade, the tab and the reference.

@@ -2,8 +2,11 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <set>
 
 #include "core/error.h"
+#include "core/files.h"
+#include "evolve/evolution_figures.h"
 #include "evolve/evolution_runner.h"
 #include "evolve/evolution_test_support.h"
 #include "sim/design_io.h"
@@ -153,6 +156,36 @@ TEST(Experiment, PaperExamplesEncodeThePapersProtocols) {
   EXPECT_GT(mo.crossover_rate, 0.0);
   EXPECT_NO_THROW(
       read_experiment_file(FINFORGE_SOURCE_DIR "/examples/quick.json", shared_default_material_database()));
+}
+
+}  // namespace
+}  // namespace finforge
+
+namespace finforge {
+namespace {
+
+// A material gene's landscape has the materials on its axis, by code, and each evaluation at the
+// material apply_genes picked (floor of the gene), not at the gene's float value.
+TEST(EvolutionFigures, AMaterialGenesLandscapeIsLabelledByTheMaterialsCodes) {
+  const ExperimentDef e = read_experiment_file(FINFORGE_SOURCE_DIR "/examples/printable_ga.json",
+                                               shared_default_material_database());
+  ASSERT_GT(e.materials.size(), 10u);
+  const auto dir = scratch_dir("material_landscape");
+  std::string history = "run,generation,individual,material,thickness_mm,fitness_cm_s,valid\n";
+  for (const double gene : {0.2, 0.9, 3.5, 3.99, 7.0})
+    history += "0,0,0," + std::to_string(gene) + ",1.0,5.0,1\n";
+  write_file_atomically((dir / "history.csv").string(), history);
+  write_evolution_figures(e, (dir / "history.csv").string(), dir.string());
+  const std::string svg = read_text(dir / "landscape_material.svg");
+  for (const FinMaterial& m : e.materials)
+    EXPECT_NE(svg.find(">" + m.code + "</text>"), std::string::npos) << m.code;
+  EXPECT_NE(svg.find("rotate(-45)"), std::string::npos);  // too many codes to sit side by side
+  EXPECT_NE(svg.find("material (softest to stiffest)"), std::string::npos);
+  std::set<std::string> columns;  // the points' x: one per material picked (0, 3, 7)
+  for (std::size_t at = svg.find("<circle cx=\""); at != std::string::npos;
+       at = svg.find("<circle cx=\"", at + 1))
+    columns.insert(svg.substr(at + 12, svg.find('"', at + 12) - at - 12));
+  EXPECT_EQ(columns.size(), 3u);
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 #include "core/error.h"
 #include "materials/material_database.h"
@@ -74,6 +75,41 @@ TEST(GradedGenome, GenesMakeSortedBandsAndAProfileAtTheFixedArea) {
   EXPECT_GT(d.fin.tip_thickness_m, 0.0);
   validate(d);  // a valid design
   EXPECT_TRUE(FinProblem(e).evaluate(g).valid);
+}
+
+// Under the fixed area (20 cm^2 over 8 cm: a mean span of 2.5 cm) the three control spans 1 .. 5 cm
+// make the root narrowest at (1, 5, 5): a trapezoid mean of 4 cm, scaled by 2.5 / 4; widest at (5, 1, 1).
+TEST(GradedGenome, TheRootSpanRangeBoundsEveryGenomeOfTheFixedArea) {
+  const ExperimentDef e = graded_example();
+  const RootSpanRange range = root_span_range(e);
+  EXPECT_NEAR(range.narrowest_m, 0.01 * 2.5 / 4.0, 1e-12);
+  EXPECT_NEAR(range.widest_m, 0.05 * 2.5 / 2.0, 1e-12);
+  std::mt19937_64 engine(7);
+  for (int k = 0; k < 300; ++k) {
+    Genes g;
+    for (const GeneDef& def : e.genes) g.push_back(std::uniform_real_distribution(def.min, def.max)(engine));
+    const double root = span_at(apply_genes(e, g).fin, 0.0);
+    EXPECT_GE(root, range.narrowest_m - 1e-12);
+    EXPECT_LE(root, range.widest_m + 1e-12);
+  }
+}
+
+// A tab's hole row needs 13.2 mm of root: a fin narrower is infeasible, a wider one evaluates as before.
+TEST(GradedGenome, AMinimumRootSpanMakesANarrowerFinInfeasible) {
+  ExperimentDef e = graded_example();
+  Genes g(e.genes.size());
+  for (std::size_t i = 0; i < g.size(); ++i) g[i] = 0.5 * (e.genes[i].min + e.genes[i].max);
+  g[gene(e, "span_0_cm")] = 1.0, g[gene(e, "span_1_cm")] = 5.0, g[gene(e, "span_2_cm")] = 5.0;  // 6.25 mm
+  Genes wide = g;
+  wide[gene(e, "span_0_cm")] = 5.0, wide[gene(e, "span_1_cm")] = 1.0, wide[gene(e, "span_2_cm")] = 1.0;
+  const Evaluation before = FinProblem(e).evaluate(wide);
+  ASSERT_TRUE(FinProblem(e).evaluate(g).valid);
+  e.min_root_span_m = 13.2e-3;
+  EXPECT_FALSE(FinProblem(e).evaluate(g).valid);
+  const Evaluation after = FinProblem(e).evaluate(wide);
+  ASSERT_TRUE(after.valid);
+  EXPECT_EQ(after.fitness, before.fitness);
+  EXPECT_EQ(experiment_to_json(e).at("min_root_span_mm").get<double>(), 13.2);
 }
 
 ExperimentDef parse(const std::string& extra) {

@@ -12,6 +12,7 @@
 #include "evolve/evolution_runner.h"
 #include "evolve/evolution_test_support.h"
 #include "materials/material_database.h"
+#include "optim/pareto.h"
 #include "sim/design_io.h"
 #include "sim/simulation.h"
 #include "support/test_files.h"
@@ -117,10 +118,51 @@ TEST(Refinement, IsWrittenOnlyWhenOnAndRefusedWhereItCannotRun) {
   refused(R"({"tolerance": 0})", "refine.tolerance: 0 is out of range");
   refused(R"({"top": -1})", "refine.top: -1");
   refused(R"({"segments": 4})", "segments");
-  nlohmann::json nsga = experiment_to_json(small_refined_ga());
-  nsga["algorithm"] = "nsga2";
-  nsga["objectives"] = {"mean_speed", "mean_servo_power"};
-  EXPECT_THROW(experiment_from_json(nsga, "e.json", db), InputError);
+}
+
+ExperimentDef small_refined_nsga2() {
+  ExperimentDef e = small_refined_ga();
+  e.algorithm = AlgorithmKind::kNsga2;
+  e.objectives = {ObjectiveKind::kMeanSpeed, ObjectiveKind::kMeanServoPower};
+  e.refine = {3, 0.01, 24};
+  return e;
+}
+
+// NSGA-II: each run's candidates come from its coarse first front; every objective must settle; the
+// refined candidates are ranked again by dominance; the bytes do not depend on the thread count.
+TEST(Refinement, RefinesEachRunsFirstFrontUntilEveryObjectiveSettles) {
+  const auto dir = scratch_dir("refine_nsga2"), three = scratch_dir("refine_nsga2_t3");
+  const ExperimentDef e = small_refined_nsga2();
+  const EvolutionResult r = run_evolution(e, evolution_options(dir, 1));
+  ASSERT_FALSE(r.refined.empty());
+  for (const RefinedCandidate& c : r.refined) {
+    ASSERT_EQ(c.coarse.evaluation.objectives.size(), 2u);
+    for (const RefinedCandidate& other : r.refined)  // candidates are non-dominated on the coarse chain
+      if (other.run == c.run)
+        EXPECT_FALSE(dominates(other.coarse.evaluation.objectives, c.coarse.evaluation.objectives));
+    if (c.converged) {
+      for (std::size_t k = c.ladder.size() - 2; k < c.ladder.size(); ++k)
+        for (std::size_t j = 0; j < 2; ++j) {
+          const double a = c.ladder[k - 1].evaluation.objectives[j], b = c.ladder[k].evaluation.objectives[j];
+          EXPECT_LE(std::abs(b - a), 0.01 * std::abs(b)) << "objective " << j;
+        }
+    }
+    bool dominated = false;
+    for (const RefinedCandidate& other : r.refined)
+      dominated = dominated || (other.run == c.run && &other != &c &&
+                                dominates(other.refined.objectives, c.refined.objectives));
+    EXPECT_EQ(c.on_refined_front, c.refined.valid && !dominated);
+  }
+  const nlohmann::json results = read_json_file((dir / "results.json").string());
+  const nlohmann::json& first = results.at("refinement").at("candidates").at(0);
+  EXPECT_TRUE(first.at("objectives").contains("mean_servo_power_w")) << first.dump();
+  EXPECT_TRUE(first.at("ladder").at(0).at("objectives").contains("mean_speed_cm_s")) << first.dump();
+  EXPECT_TRUE(results.at("refinement").contains("left_the_front"));
+  // The reported best is the converged first objective; its design reproduces it.
+  const FinDesign best = read_design_file((dir / "best_design.json").string(), &default_material_database());
+  EXPECT_EQ(simulate(make_model(best)).mean_speed_m_s * 100.0, r.best.best.evaluation.fitness);
+  run_evolution(e, evolution_options(three, 3));
+  EXPECT_EQ(evolution_outputs(dir, true), evolution_outputs(three, true));
 }
 
 }  // namespace

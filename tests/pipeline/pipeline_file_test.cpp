@@ -4,6 +4,7 @@
 #include <regex>
 #include <set>
 
+#include "core/error.h"
 #include "core/json_reader.h"
 #include "pipeline/fin_figures.h"
 #include "pipeline/pipeline.h"
@@ -49,6 +50,28 @@ TEST(PipelineFile, EveryKeyTheReaderKnowsIsDocumentedAndNoOther) {
              : std::next(it);
   EXPECT_GT(known.size(), 20u);
   EXPECT_EQ(known, documented_keys());
+}
+
+PipelineDef graded_pipeline_with_holes(const std::string& holes) {
+  const nlohmann::json doc = {{"experiment_file", "shaped_graded_ga.json"}, {"export", {{"holes", holes}}}};
+  return pipeline_from_json(doc, "P", shared_default_material_database(), FINFORGE_SOURCE_DIR "/examples");
+}
+
+// The tab's holes against the roots the genome can evolve: a row no root can hold is refused before any
+// evolution; one that some roots can hold makes the narrower ones infeasible.
+TEST(PipelineFile, TheHoleRowBoundsTheRootsTheEvolutionMayChoose) {
+  const PipelineDef p = graded_pipeline_with_holes("2x2mm@10mm");
+  EXPECT_NEAR(p.experiment.min_root_span_m, 13.2e-3, 1e-12);  // 10 mm apart, 2 mm holes, 0.6 mm walls
+  EXPECT_EQ(graded_pipeline_with_holes("").experiment.min_root_span_m, 0.0);
+  try {
+    graded_pipeline_with_holes("8x2mm@10mm");  // a 73.2 mm row; the widest root is 62.5 mm
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_EQ(m.rfind("P: export.holes: '8x2mm@10mm': a row of 8 holes spans 72 mm", 0), 0u) << m;
+    EXPECT_NE(m.find("62.5 mm"), std::string::npos) << m;
+    EXPECT_EQ(m.find('\n'), std::string::npos);
+  }
 }
 
 // The tail-beat one can watch: the midline moves at the beat's own period (SMIL, no script), with a scale

@@ -55,6 +55,13 @@ TEST(PipelineGraded, EndsWithAMultiMaterialPartPerMaterialStlsATrialPlanAndARepo
     EXPECT_TRUE(std::any_of(plate.objects.begin(), plate.objects.end(), [&](const ReadObject& o) {
       return o.name.rfind(code + " ", 0) == 0;
     })) << code;
+    // and so do its per-material STLs: each of the fin's materials in a file named by the code.
+    for (const auto& o : plate.objects) {
+      if (o.name.rfind(code + " ", 0) != 0) continue;
+      const bool tab = o.name.find(" tab") != std::string::npos;
+      const std::string stl = "trial_set_" + code + (tab ? "_tab_" : "_") + o.material_name + ".stl";
+      EXPECT_TRUE(std::filesystem::exists(dir / "export" / stl)) << stl;
+    }
   }
   // The key describes the graded part: every band, both spans, both thicknesses, a non-zero range.
   const nlohmann::json& graded = plan["fins"][0];

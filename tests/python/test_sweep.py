@@ -36,3 +36,23 @@ def test_model_is_the_anchored_model_of_the_cli():
     assert np.allclose([float(r["speed_cm_s"]) for r in rows], m["speed_cm_s"], rtol=1e-9)
     assert np.isnan(m["steady_speed_cm_s"]).all()
     assert m["valid"].all() and (m["speed_cm_s"] > 0).all()
+
+
+def test_progress_counts_up_to_every_modulus_and_can_stop_the_sweep():
+    seen = []
+    finforge.model(moduli_gpa=[0.1 * k for k in range(1, 11)], progress=seen.append)
+    assert [p["total"] for p in seen] == [10] * len(seen)
+    assert [p["done"] for p in seen] == sorted(p["done"] for p in seen) and seen[-1]["done"] == 10
+
+    class Stop(Exception):
+        pass
+
+    def stop(p):
+        raise Stop()
+
+    try:
+        finforge.sweep(moduli_gpa=[0.5, 1.0, 1.5, 2.0, 2.5], threads=1, progress=stop)
+    except Stop:
+        pass
+    else:
+        raise AssertionError("the callback's exception did not stop the sweep")

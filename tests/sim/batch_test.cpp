@@ -39,6 +39,28 @@ TEST(SimulateAll, EqualsOneSimulationPerDesignForAnyThreadCount) {
   EXPECT_GT(results[1].mean_speed_m_s, results[2].mean_speed_m_s);
 }
 
+// The progress hook counts 1 .. N once each, one call at a time, and changes no number.
+TEST(SimulateAll, ProgressCountsEveryRunOnceAndMovesNoNumber) {
+  const auto designs = three_stiffnesses();
+  std::vector<std::size_t> counts;
+  const BatchProgress progress = [&](std::size_t done, std::size_t total) {
+    EXPECT_EQ(total, designs.size());
+    counts.push_back(done);
+  };
+  const auto with = simulate_all(designs, 3, nullptr, &progress);
+  EXPECT_EQ(counts, (std::vector<std::size_t>{1, 2, 3}));
+  const auto without = simulate_all(designs, 3);
+  for (std::size_t i = 0; i < designs.size(); ++i)
+    EXPECT_EQ(with[i].mean_speed_m_s, without[i].mean_speed_m_s);
+  counts.clear();
+  const BatchProgress moduli = [&](std::size_t done, std::size_t total) {
+    EXPECT_EQ(total, 4u);
+    counts.push_back(done);
+  };
+  sweep_modulus(designs[0], {1e6, 2e6, 3e6, 4e6}, SweepModel::kAnchored, 2, &moduli);  // the model counts too
+  EXPECT_EQ(counts, (std::vector<std::size_t>{1, 2, 3, 4}));
+}
+
 TEST(SimulateAll, AnInvalidDesignThrowsItsInputErrorOnTheCaller) {
   auto designs = three_stiffnesses();
   designs[1].fin.segments = 0;
