@@ -1,7 +1,9 @@
 #include "sim/analytic_model.h"
 
 #include <Eigen/Dense>
+#include <boost/math/tools/toms748_solve.hpp>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 #include <vector>
 
@@ -164,13 +166,26 @@ AnalyticPrediction predict_anchored(const FinDesign& d) {
   };
   p.thrust_at_rest_n = anchored_mean_thrust(d, 0.0);
   if (p.thrust_at_rest_n <= 0.0) return p;
-  double lo = 0.0, hi = 0.05;
-  while (anchored_mean_thrust(d, hi) > drag(hi) && hi < 2.0) hi *= 2.0;
-  for (int it = 0; it < 40; ++it) {
-    const double mid = 0.5 * (lo + hi);
-    (anchored_mean_thrust(d, mid) > drag(mid) ? lo : hi) = mid;
+  // Each thrust is a 4-cycle integration of 8 000 steps, so the root of thrust - drag is found with few:
+  // Alefeld-Potra-Shi's TOMS 748 (Boost.Math) on the bracket, not 40 bisections.
+  const auto excess = [&](double u) { return anchored_mean_thrust(d, u) - drag(u); };
+  double lo = 0.0, hi = 0.05, f_lo = p.thrust_at_rest_n, f_hi = excess(hi);
+  while (f_hi > 0 && hi < 2.0) lo = hi, f_lo = f_hi, hi *= 2.0, f_hi = excess(hi);
+  if (std::isfinite(f_lo) && std::isfinite(f_hi) && f_hi <= 0) {
+    std::uintmax_t iterations = 60;
+    // Bracketed to 1e-12 of the speed: below every figure's printed digits.
+    const auto close = [](double a, double b) { return std::abs(b - a) <= 1e-12 * std::abs(b); };
+    const auto [a, b] = boost::math::tools::toms748_solve(excess, lo, hi, f_lo, f_hi, close, iterations);
+    p.speed_m_s = 0.5 * (a + b);
+  } else {
+    // A thrust that is not a number at an end (a fin at rest in still water can give 0/0 in the tip
+    // force): bisection, which needs only the sign of each midpoint, as before.
+    for (int it = 0; it < 40; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      (excess(mid) > 0 ? lo : hi) = mid;
+    }
+    p.speed_m_s = 0.5 * (lo + hi);
   }
-  p.speed_m_s = 0.5 * (lo + hi);
   p.thrust_at_speed_n = anchored_mean_thrust(d, p.speed_m_s);
   return p;
 }
