@@ -137,9 +137,11 @@ TEST(Refinement, RefinesEachRunsFirstFrontUntilEveryObjectiveSettles) {
   ASSERT_FALSE(r.refined.empty());
   for (const RefinedCandidate& c : r.refined) {
     ASSERT_EQ(c.coarse.evaluation.objectives.size(), 2u);
-    for (const RefinedCandidate& other : r.refined)  // candidates are non-dominated on the coarse chain
-      if (other.run == c.run)
+    for (const RefinedCandidate& other : r.refined) {  // candidates are non-dominated on the coarse chain
+      if (other.run == c.run) {
         EXPECT_FALSE(dominates(other.coarse.evaluation.objectives, c.coarse.evaluation.objectives));
+      }
+    }
     if (c.converged) {
       for (std::size_t k = c.ladder.size() - 2; k < c.ladder.size(); ++k)
         for (std::size_t j = 0; j < 2; ++j) {
