@@ -23,6 +23,12 @@ struct ExportArgs {
   DatabaseFlags database;
 };
 
+// The field's two resins must be loaded (the printer's state): the stack and the levels both print them.
+void check_voxel_resins(const FinDesign& design, const MaterialDatabase& db) {
+  for (const std::string& code : {design.fin.voxel_field.soft.code, design.fin.voxel_field.rigid.code})
+    db.check_jettable(db.at(code, "fin.voxel_field.resins"), "fin.voxel_field.resins");
+}
+
 // A voxel-graded design as a GrabCAD Voxel Print stack, read back and simulated as printed.
 int run_voxel_export(const ExportArgs& a, const MaterialDatabase& db, const TabDef& tab) {
   const PrinterProfile& printer = db.printer();
@@ -34,9 +40,7 @@ int run_voxel_export(const ExportArgs& a, const MaterialDatabase& db, const TabD
     throw InputError("designs: " + std::to_string(a.design_files.size()) +
                      " given with --format voxel (expected one)");
   const FinDesign design = read_design_file(a.design_files.front(), &db);
-  for (const std::string& code : {design.fin.voxel_field.soft.code, design.fin.voxel_field.rigid.code})
-    db.check_jettable(db.at(code, "fin.voxel_field.resins"),
-                      "fin.voxel_field.resins");  // the printer's state
+  check_voxel_resins(design, db);
   VoxelStackOptions o;
   o.pitch_x_m = printer.voxel_x_m, o.pitch_y_m = printer.voxel_y_m, o.layer_m = printer.voxel_layer_m;
   o.tab = tab;
@@ -72,8 +76,7 @@ int run_voxel_levels_export(const FinDesign& design, const MaterialDatabase& db,
     throw InputError(
         "fin.voxel_field: a voxel-graded fin prints on a J-series printer (expected --printer "
         "materials/j850_printer.json, for --format voxel or its discrete levels as 3MF)");
-  for (const std::string& code : {design.fin.voxel_field.soft.code, design.fin.voxel_field.rigid.code})
-    db.check_jettable(db.at(code, "fin.voxel_field.resins"), "fin.voxel_field.resins");
+  check_voxel_resins(design, db);
   const VoxelLevels levels = voxel_levels(design);
   const ExportSummary summary = export_voxel_levels_3mf(levels, tab, out);
   for (const auto& b : summary.bodies) std::cout << b << '\n';
