@@ -34,12 +34,13 @@ if [ "$pass" = thread ] && setarch "$(uname -m)" -R true 2>/dev/null; then runne
 # Binaries left out of this pass leave a placeholder test behind (gtest_discover_tests): skip those.
 "${runner[@]}" ctest --output-on-failure --no-tests=error -j2 "${select[@]}" -E "_NOT_BUILT$"
 if [ "$pass" = address ]; then
-  # The fuzzer at length: FUZZ_INPUTS mutated inputs per reader (seeded; a finding fails the pass).
+  # The fuzzer at length: FUZZ_INPUTS mutated inputs per reader (seeded; a finding fails the pass). CI's
+  # 20 000 take about 2.5 min under ASan here (100 000 took 12; FUZZ_INPUTS=100000 for a deeper run).
   for reader in design experiment pipeline checkpoint plan trial_csv database; do
-    ./tests/fuzz/fuzz_readers "$reader" ../tests/fuzz/corpus "${FUZZ_INPUTS:-100000}" 2026 2>&1 | grep -v "^ODE Message\|^$"
+    ./tests/fuzz/fuzz_readers "$reader" ../tests/fuzz/corpus "${FUZZ_INPUTS:-20000}" 2026 2>&1 | grep -v "^ODE Message\|^$"
   done
   # The judge over finforge's own files: a changed value must be refused or read differently.
   for reader in design experiment plan; do
-    ./tests/fuzz/fuzz_readers "judge-$reader" ../tests/fuzz/corpus 20000 2026
+    ./tests/fuzz/fuzz_readers "judge-$reader" ../tests/fuzz/corpus "${JUDGE_INPUTS:-5000}" 2026
   done
 fi

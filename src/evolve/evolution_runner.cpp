@@ -365,6 +365,14 @@ nlohmann::json genes_to_json(const ExperimentDef& e, const Genes& genes) {
 
 namespace {
 
+// Every run has finished early (a CMA-ES out of restarts proposes nothing): the generations left would
+// only count up and rewrite the checkpoint (100 000 of them took 77 s for 900 simulations), so the loop
+// jumps to the last one, with the populations and checkpoint those generations would have left.
+void skip_to_last_generation(Runs& runs, int& generation, int total_generations) {
+  for (LockstepRun& run : runs.lockstep) run.population.generation += total_generations - generation;
+  generation = total_generations;
+}
+
 // A fresh start (the history's header, no checkpoint) or the checkpoint's state; the next generation.
 int start_or_resume(const ExperimentDef& e, const EvolutionOptions& options, const fs::path& dir, Runs& runs,
                     ParetoLog* pareto, long& evaluations) {
@@ -435,11 +443,13 @@ EvolutionResult run_evolution(const ExperimentDef& e, const EvolutionOptions& op
   progress.generations_total = total_generations;
 
   for (int gen = next_generation; gen <= total_generations; ++gen) {
-    evaluations += static_cast<long>(step_generation(
-        runs.lockstep, gen, bounds, evaluator, [&](int run, const std::vector<Individual>& evaluated) {
-          append_history(history, e, runs.ids[run], gen, evaluated);
-          if (pareto) pareto->add_evaluated(run, evaluated);
-        }));
+    const std::size_t batch = step_generation(runs.lockstep, gen, bounds, evaluator,
+                                              [&](int run, const std::vector<Individual>& evaluated) {
+                                                append_history(history, e, runs.ids[run], gen, evaluated);
+                                                if (pareto) pareto->add_evaluated(run, evaluated);
+                                              });
+    evaluations += static_cast<long>(batch);
+    if (batch == 0) skip_to_last_generation(runs, gen, total_generations);
     history.flush();
     if (!history) throw std::runtime_error(history_path.string() + ": write failed");
     if (pareto) pareto->after_generation(gen, runs.lockstep);

@@ -64,7 +64,7 @@ void expect_identical_for_threads_and_resume(const ExperimentDef& e, const std::
   run_evolution(e, evolution_options(one, 1));
   run_evolution(e, evolution_options(three, 3));
   EXPECT_EQ(evolution_outputs(one, pareto), evolution_outputs(three, pareto));
-  for (const int stop_at : {0, 3}) {
+  for (const int stop_at : {0, 2}) {  // restarting_cmaes evaluates generations 0-2, then finishes
     std::filesystem::remove_all(cut);
     EvolutionOptions first = evolution_options(cut, 2);
     first.stop_after = [stop_at](int gen) { return gen == stop_at; };
@@ -93,6 +93,31 @@ TEST(CmaesEvolution, ReportsTheStrategyAndRestartsWithTwiceThePopulation) {
   EXPECT_EQ(cmaes.at("finished_early"), true);
   EXPECT_EQ(cmaes.at("last_stop"), "tolerance_x");
   EXPECT_EQ(results.at("experiment").at("algorithm"), "cmaes");
+}
+
+// A CMA-ES that finishes at generation 3 of 1000 does not walk the other 997 (each rewrote the
+// checkpoint): one more progress call, at the last generation, and the checkpoint those generations
+// would have left, which a resume from before the finish also reaches.
+TEST(CmaesEvolution, AnEarlyFinishSkipsTheGenerationsLeftWithTheirCheckpoint) {
+  ExperimentDef e = restarting_cmaes();
+  e.generations = 1000;
+  const auto whole = scratch_dir("cmaes_skip"), cut = scratch_dir("cmaes_skip_cut");
+  std::vector<int> generations;
+  EvolutionOptions options = evolution_options(whole, 2);
+  options.on_generation = [&](const EvolutionProgress& p) { generations.push_back(p.generation); };
+  EXPECT_EQ(run_evolution(e, options).evaluations, 2 * (6 + 12 + 24));
+  EXPECT_EQ(generations, (std::vector<int>{0, 1, 2, 1000}));
+  const nlohmann::json checkpoint = read_json_file((whole / "checkpoint.json").string());
+  EXPECT_EQ(checkpoint.at("generation"), 1000);
+
+  EvolutionOptions first = evolution_options(cut, 1);
+  first.stop_after = [](int gen) { return gen == 1; };
+  EXPECT_FALSE(run_evolution(e, first).completed);
+  EvolutionOptions again = evolution_options(cut, 3);
+  again.resume = true;
+  EXPECT_TRUE(run_evolution(e, again).completed);
+  EXPECT_EQ(evolution_outputs(whole) + read_text(whole / "checkpoint.json"),
+            evolution_outputs(cut) + read_text(cut / "checkpoint.json"));
 }
 
 TEST(Nsga2Evolution, IdenticalForOneAndThreeThreadsAndAcrossAResume) {
