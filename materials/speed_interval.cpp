@@ -123,11 +123,12 @@ double two_sided_95_quantile(int dof) {
 
 std::vector<SpeedInterval> predict_speed_intervals(const MaterialDatabase& db,
                                                    std::span<const FinDesign> designs, ThreadPool& pool,
-                                                   const std::function<void()>* interrupt) {
+                                                   const std::function<void()>* interrupt,
+                                                   const BatchProgress* progress) {
   std::vector<FinDesign> all;
   std::vector<Plan> plans;
   for (const FinDesign& d : designs) plans.push_back(variants(db, d, all));
-  const std::vector<SimulationResult> results = simulate_all(all, pool, interrupt);
+  const std::vector<SimulationResult> results = simulate_all(all, pool, interrupt, progress);
   std::vector<SpeedInterval> out;
   std::size_t at = 0;
   for (std::size_t i = 0; i < designs.size(); ++i) {

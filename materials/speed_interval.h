@@ -16,6 +16,7 @@
 
 #include "core/thread_pool.h"
 #include "materials/material_database.h"
+#include "sim/batch.h"
 #include "sim/fin_design.h"
 
 namespace finforge {
@@ -35,7 +36,8 @@ constexpr double kCoefficientLogStep = 0.05;
 // `interrupt`: every simulation's SimulationOptions::interrupt (Python's Ctrl-C); nullptr, none.
 std::vector<SpeedInterval> predict_speed_intervals(const MaterialDatabase& db,
                                                    std::span<const FinDesign> designs, ThreadPool& pool,
-                                                   const std::function<void()>* interrupt = nullptr);
+                                                   const std::function<void()>* interrupt = nullptr,
+                                                   const BatchProgress* progress = nullptr);
 SpeedInterval predict_speed_interval(const MaterialDatabase& db, const FinDesign& design, ThreadPool& pool);
 // The same, simulated on this thread (inside a job that is already one of many in parallel).
 SpeedInterval predict_speed_interval(const MaterialDatabase& db, const FinDesign& design);

@@ -16,6 +16,7 @@
 #include "core/files.h"
 #include "core/json_reader.h"
 #include "core/output_lock.h"
+#include "core/progress.h"
 #include "core/units.h"
 #include "sim/design_io.h"
 #include "trials/next_fins.h"
@@ -154,6 +155,9 @@ int run_next(const TrialsArgs& a) {
     }
     candidates = given_candidates(calibrated, designs, names);
   }
+  ProgressMeter meter("next", "simulations", stderr_progress_sink());  // stderr: stdout keeps the picks
+  const BatchProgress progress = std::ref(meter);
+  if (!a.quiet) o.progress = &progress;
   const NextChoice choice = choose_next_fins(db, calibrated, candidates, o);
   TrialPlanDef def;
   def.replicates = o.replicates;
@@ -332,6 +336,7 @@ void register_trials(CLI::App& app, int& status) {
   next->add_flag("--open", a->open, "the open sheet instead of the blind one");
   next->add_option("--out", a->out, "output folder [default: trials]");
   next->add_option("--threads", a->threads, "worker threads [default: all cores]");
+  next->add_flag("--quiet", a->quiet, "no progress lines on stderr");
   add_database_flags(*next, a->database);
   next->callback([a, &status] { status = guarded([&] { return run_next(*a); }); });
 

@@ -47,16 +47,22 @@ struct Frame {
   bool slanted_categories = false;  // category labels too long to sit side by side: drawn at 45 degrees
   double w = 0, h = 0;
   double x_lo = 0, x_hi = 1, y_lo = 0, y_hi = 1;  // x in plotted units (log10 when log_x)
-  bool log_x = false;
+  bool log_x = false, log_y = false;
   double tx(double x) const { return log_x ? std::log10(x) : x; }
+  double ty(double y) const { return log_y ? std::log10(y) : y; }
   double px(double x) const { return left + (tx(x) - x_lo) / (x_hi - x_lo) * w; }
-  double py(double y) const { return top + h - (y - y_lo) / (y_hi - y_lo) * h; }
+  double py(double y) const { return top + h - (ty(y) - y_lo) / (y_hi - y_lo) * h; }
+  // A point the axes can show (a log axis has no place for zero or below).
+  bool shown(double x, double y) const {
+    return std::isfinite(y) && !(log_x && x <= 0) && !(log_y && y <= 0);
+  }
 };
 
 // The range of every finite point and error bar, widened to include y = 0 and a 5 % headroom.
 Frame frame_for(const PlotSpec& spec) {
   Frame f;
   f.log_x = spec.log_x;
+  f.log_y = spec.log_y;
   std::size_t longest = 0;
   for (const std::string& c : spec.x_categories) longest = std::max(longest, c.size());
   constexpr double kCharWidth = 7.0;  // px at the charts' 12 px sans-serif, a little generous
@@ -69,12 +75,12 @@ Frame frame_for(const PlotSpec& spec) {
   double x_lo = std::numeric_limits<double>::infinity(), x_hi = -x_lo, y_lo = x_lo, y_hi = -x_lo;
   for (const auto& s : spec.series) {
     for (std::size_t i = 0; i < s.x.size(); ++i) {
-      if (!std::isfinite(s.y[i]) || (spec.log_x && s.x[i] <= 0)) continue;
-      const double e = i < s.y_error.size() ? s.y_error[i] : 0.0;
+      if (!f.shown(s.x[i], s.y[i])) continue;
+      const double e = i < s.y_error.size() && !f.log_y ? s.y_error[i] : 0.0;
       x_lo = std::min(x_lo, f.tx(s.x[i]));
       x_hi = std::max(x_hi, f.tx(s.x[i]));
-      y_lo = std::min(y_lo, s.y[i] - e);
-      y_hi = std::max(y_hi, s.y[i] + e);
+      y_lo = std::min(y_lo, f.ty(s.y[i] - e));
+      y_hi = std::max(y_hi, f.ty(s.y[i] + e));
     }
   }
   if (!std::isfinite(x_lo)) x_lo = 0, x_hi = 1, y_lo = 0, y_hi = 1;
@@ -83,9 +89,14 @@ Frame frame_for(const PlotSpec& spec) {
     x_hi = static_cast<double>(spec.x_categories.size()) - 0.4;
   }
   if (x_hi <= x_lo) x_hi = x_lo + 1;
-  y_lo = std::min(y_lo, 0.0);
-  if (y_hi <= y_lo) y_hi = y_lo + 1;
-  y_hi += 0.05 * (y_hi - y_lo);
+  if (f.log_y) {  // whole decades around the data
+    y_lo = std::floor(y_lo);
+    y_hi = std::max(std::ceil(y_hi), y_lo + 1);
+  } else {
+    y_lo = std::min(y_lo, 0.0);
+    if (y_hi <= y_lo) y_hi = y_lo + 1;
+    y_hi += 0.05 * (y_hi - y_lo);
+  }
   f.x_lo = x_lo, f.x_hi = x_hi, f.y_lo = y_lo, f.y_hi = y_hi;
   return f;
 }
@@ -100,11 +111,12 @@ void x_tick(std::ostream& o, const Frame& f, double x, double label) {
 void draw_axes(std::ostream& o, const PlotSpec& spec, const Frame& f) {
   o << "<rect x=\"" << f.left << "\" y=\"" << f.top << "\" width=\"" << f.w << "\" height=\"" << f.h
     << "\" fill=\"none\" stroke=\"#333\"/>\n";
-  const double ys = nice_step(f.y_lo, f.y_hi, 6);
-  for (double y = std::ceil(f.y_lo / ys) * ys; y <= f.y_hi; y += ys) {
-    o << "<line x1=\"" << f.left << "\" x2=\"" << f.left + f.w << "\" y1=\"" << f.py(y) << "\" y2=\""
-      << f.py(y) << "\" stroke=\"#ddd\"/><text x=\"" << f.left - 6 << "\" y=\"" << f.py(y) + 4
-      << "\" text-anchor=\"end\">" << (std::abs(y) < 1e-12 ? 0.0 : y) << "</text>\n";
+  const double ys = f.log_y ? 1.0 : nice_step(f.y_lo, f.y_hi, 6);
+  for (double t = std::ceil(f.y_lo / ys) * ys; t <= f.y_hi + 1e-12; t += ys) {
+    const double y = f.log_y ? std::pow(10.0, t) : t, py = f.py(y);
+    o << "<line x1=\"" << f.left << "\" x2=\"" << f.left + f.w << "\" y1=\"" << py << "\" y2=\"" << py
+      << "\" stroke=\"#ddd\"/><text x=\"" << f.left - 6 << "\" y=\"" << py + 4 << "\" text-anchor=\"end\">"
+      << (std::abs(y) < 1e-12 ? 0.0 : y) << "</text>\n";
   }
   if (!spec.x_categories.empty()) {
     for (std::size_t i = 0; i < spec.x_categories.size(); ++i) {
@@ -155,52 +167,102 @@ void draw_series(std::ostream& o, const PlotSpec& spec, const Frame& f) {
       o << "<polyline fill=\"none\" stroke=\"" << s.color << "\" stroke-width=\"2\" stroke-opacity=\""
         << s.opacity << "\" points=\"";
       for (std::size_t i = 0; i < s.x.size(); ++i)
-        if (std::isfinite(s.y[i])) o << f.px(s.x[i]) << ',' << f.py(s.y[i]) << ' ';
+        if (f.shown(s.x[i], s.y[i])) o << f.px(s.x[i]) << ',' << f.py(s.y[i]) << ' ';
       o << "\"/>\n";
     }
     for (std::size_t i = 0; i < s.x.size(); ++i)
-      if (std::isfinite(s.y[i])) draw_point(o, s, i, f);
+      if (f.shown(s.x[i], s.y[i])) draw_point(o, s, i, f);
   }
 }
 
-// How many points (and line vertices) of the chart fall inside a box, in pixels.
-int points_inside(const PlotSpec& spec, const Frame& f, double x0, double y0, double x1, double y1) {
-  int n = 0;
-  for (const auto& s : spec.series)
-    for (std::size_t i = 0; i < s.x.size(); ++i) {
-      if (!std::isfinite(s.y[i])) continue;
-      const double x = f.px(s.x[i]), y = f.py(s.y[i]);
-      n += (x >= x0 && x <= x1 && y >= y0 && y <= y1) ? 1 : 0;
+struct Box {
+  double x0, y0, x1, y1;
+};
+
+// Whether the segment (ax, ay)-(bx, by) crosses the box (Liang and Barsky's clipping).
+bool segment_hits(const Box& b, double ax, double ay, double bx, double by) {
+  double t0 = 0, t1 = 1;
+  const double dx = bx - ax, dy = by - ay;
+  for (const auto& [p, q] : {std::pair{-dx, ax - b.x0}, {dx, b.x1 - ax}, {-dy, ay - b.y0}, {dy, b.y1 - ay}}) {
+    if (p == 0) {
+      if (q < 0) return false;
+      continue;
     }
+    const double t = q / p;
+    if (p < 0)
+      t0 = std::max(t0, t);
+    else
+      t1 = std::min(t1, t);
+    if (t0 > t1) return false;
+  }
+  return true;
+}
+
+// How many marks of the chart (markers, line segments, error bars, bars) a box touches, in pixels.
+int marks_inside(const PlotSpec& spec, const Frame& f, const Box& box) {
+  int n = 0;
+  for (const auto& s : spec.series) {
+    const Box grown{box.x0 - s.marker_radius, box.y0 - s.marker_radius, box.x1 + s.marker_radius,
+                    box.y1 + s.marker_radius};
+    bool has_last = false;
+    double lx = 0, ly = 0;
+    for (std::size_t i = 0; i < s.x.size(); ++i) {
+      if (!f.shown(s.x[i], s.y[i])) continue;
+      const double x = f.px(s.x[i]), y = f.py(s.y[i]);
+      n += (x >= grown.x0 && x <= grown.x1 && y >= grown.y0 && y <= grown.y1) ? 1 : 0;
+      if (s.line && has_last && segment_hits(box, lx, ly, x, y)) ++n;
+      if (i < s.y_error.size() && s.y_error[i] > 0 && !f.log_y &&
+          segment_hits(box, x, f.py(s.y[i] - s.y_error[i]), x, f.py(s.y[i] + s.y_error[i])))
+        ++n;
+      if (s.bar_width > 0) {
+        const double x0 = f.px(s.x[i] - 0.5 * s.bar_width), x1 = f.px(s.x[i] + 0.5 * s.bar_width);
+        const double y0 = std::min(y, f.py(0)), y1 = std::max(y, f.py(0));
+        n += (x0 <= box.x1 && x1 >= box.x0 && y0 <= box.y1 && y1 >= box.y0) ? 1 : 0;
+      }
+      has_last = true, lx = x, ly = y;
+    }
+  }
   return n;
 }
 
-// In the corner of the plot that covers the fewest points (top right first on a tie), on a pale
-// background, so that a legend never hides the data it names.
-void draw_legend(std::ostream& o, const PlotSpec& spec, const Frame& f) {
-  std::size_t longest = 0, rows = 0;
+// Where the legend goes: the corner of the plot whose box touches no mark (top right first), else
+// beside the plot, on the right, where it hides nothing.
+struct LegendPlace {
+  double x = 0, y = 0, width = 0, height = 0;
+  bool outside = false;
+  int rows = 0;
+};
+
+LegendPlace place_legend(const PlotSpec& spec, const Frame& f) {
+  LegendPlace at;
+  std::size_t longest = 0;
   for (const auto& s : spec.series)
-    if (!s.label.empty()) longest = std::max(longest, s.label.size()), ++rows;
-  if (rows == 0) return;
-  const double width = 30 + 6.5 * static_cast<double>(longest), height = 16.0 * static_cast<double>(rows) + 6;
-  const double right_x = f.left + f.w - width - 4, left_x = f.left + 4;
-  const double top_y = f.top + 4, bottom_y = f.top + f.h - height - 4;
-  const std::pair<double, double> corners[] = {
-      {right_x, top_y}, {left_x, top_y}, {right_x, bottom_y}, {left_x, bottom_y}};
-  std::pair<double, double> at = corners[0];
-  int fewest = -1;
-  for (const auto& [x, y] : corners) {
-    const int n = points_inside(spec, f, x - 4, y - 4, x + width + 4, y + height + 4);
-    if (fewest < 0 || n < fewest) fewest = n, at = {x, y};
-  }
-  o << "<rect x=\"" << at.first << "\" y=\"" << at.second << "\" width=\"" << width << "\" height=\""
-    << height << "\" fill=\"white\" fill-opacity=\"0.85\" stroke=\"#ccc\"/>\n";
-  double ly = at.second + 15;
+    if (!s.label.empty()) longest = std::max(longest, s.label.size()), ++at.rows;
+  if (at.rows == 0) return at;
+  at.width = 32 + 7.0 * static_cast<double>(longest), at.height = 16.0 * at.rows + 6;
+  const double right_x = f.left + f.w - at.width - 4, left_x = f.left + 4;
+  const double top_y = f.top + 4, bottom_y = f.top + f.h - at.height - 4;
+  for (const auto& [x, y] :
+       {std::pair{right_x, top_y}, {left_x, top_y}, {right_x, bottom_y}, {left_x, bottom_y}})
+    if (marks_inside(spec, f, {x - 4, y - 4, x + at.width + 4, y + at.height + 4}) == 0) {
+      at.x = x, at.y = y;
+      return at;
+    }
+  at.outside = true;
+  at.x = spec.width - f.right + 12, at.y = f.top;
+  return at;
+}
+
+// On a pale background, so that even a legend beside the plot reads as one box.
+void draw_legend(std::ostream& o, const PlotSpec& spec, const LegendPlace& at) {
+  if (at.rows == 0) return;
+  o << "<rect x=\"" << at.x << "\" y=\"" << at.y << "\" width=\"" << at.width << "\" height=\"" << at.height
+    << "\" fill=\"white\" fill-opacity=\"0.85\" stroke=\"#ccc\" class=\"legend\"/>\n";
+  double ly = at.y + 15;
   for (const auto& s : spec.series) {
     if (s.label.empty()) continue;
-    o << "<rect x=\"" << at.first + 6 << "\" y=\"" << ly - 9 << "\" width=\"12\" height=\"10\" fill=\""
-      << s.color << "\"/><text x=\"" << at.first + 24 << "\" y=\"" << ly << "\">" << xml_escape(s.label)
-      << "</text>\n";
+    o << "<rect x=\"" << at.x + 6 << "\" y=\"" << ly - 9 << "\" width=\"12\" height=\"10\" fill=\"" << s.color
+      << "\"/><text x=\"" << at.x + 24 << "\" y=\"" << ly << "\">" << xml_escape(s.label) << "</text>\n";
     ly += 16;
   }
 }
@@ -209,17 +271,19 @@ void draw_legend(std::ostream& o, const PlotSpec& spec, const Frame& f) {
 
 std::string render_svg(const PlotSpec& spec) {
   const Frame frame = frame_for(spec);
+  const LegendPlace legend = place_legend(spec, frame);
+  const double width = legend.outside ? legend.x + legend.width + 8 : spec.width;
   std::ostringstream o;
   o.precision(5);
-  o << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << spec.width << "\" height=\"" << spec.height
-    << "\" viewBox=\"0 0 " << spec.width << ' ' << spec.height
+  o << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << width << "\" height=\"" << spec.height
+    << "\" viewBox=\"0 0 " << width << ' ' << spec.height
     << "\" font-family=\"sans-serif\" font-size=\"12\">\n";
   o << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
   o << "<text x=\"" << spec.width / 2 << "\" y=\"22\" text-anchor=\"middle\" font-size=\"15\">"
     << xml_escape(spec.title) << "</text>\n";
   draw_axes(o, spec, frame);
   draw_series(o, spec, frame);
-  draw_legend(o, spec, frame);
+  draw_legend(o, spec, legend);
   o << "</svg>\n";
   return o.str();
 }

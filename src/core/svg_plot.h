@@ -21,6 +21,7 @@ struct PlotSeries {
 struct PlotSpec {
   std::string title, x_label, y_label;
   bool log_x = false;
+  bool log_y = false;  // decades up the axis: a quantity that spans orders of magnitude (EI along a hinge)
   std::vector<std::string> x_categories;  // non-empty: x = 0, 1, ... labelled by these
   int width = 640, height = 400;
   std::vector<PlotSeries> series;

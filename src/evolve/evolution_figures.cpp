@@ -6,6 +6,9 @@
 #include <fstream>
 #include <limits>
 #include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "core/json_reader.h"
 #include "core/svg_plot.h"
@@ -18,13 +21,43 @@ namespace {
 struct ValueAxis {
   std::size_t count = 1;  // value columns per history row
   double sense = 1.0;     // -1: a minimised objective
-  std::string label = "speed (cm/s)";
+  std::string label;
+  double scale = 1.0;  // from the column's unit to the axis's
 };
 
 ValueAxis value_axis(const ExperimentDef& e) {
-  if (e.algorithm != AlgorithmKind::kNsga2) return {};
-  const ObjectiveInfo& first = objective_info(e.objectives.front());
-  return {e.objectives.size(), first.maximise ? 1.0 : -1.0, first.column};
+  if (e.algorithm == AlgorithmKind::kNsga2) {
+    const ObjectiveInfo& first = objective_info(e.objectives.front());
+    return {e.objectives.size(), first.maximise ? 1.0 : -1.0, first.axis_label, first.axis_scale};
+  }
+  const ObjectiveKind fitness = e.fitness == FitnessKind::kSteadySpeed       ? ObjectiveKind::kSteadySpeed
+                                : e.fitness == FitnessKind::kSpeedLowerBound ? ObjectiveKind::kSpeedLowerBound
+                                                                             : ObjectiveKind::kMeanSpeed;
+  return {1, 1.0, objective_info(fitness).axis_label, 1.0};
+}
+
+bool ends_with(const std::string& s, const std::string& tail) {
+  return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
+}
+
+// A gene's axis: its quantity in words and its unit, from its name, whose suffix is the design file's
+// unit ("youngs_modulus_gpa" -> "Young's modulus, GPa"); a fraction says of what.
+std::string gene_axis_label(const std::string& name) {
+  static const std::vector<std::pair<std::string, std::string>> units = {
+      {"_gpa", "GPa"}, {"_mpa", "MPa"}, {"_cm", "cm"}, {"_mm", "mm"}, {"_hz", "Hz"}, {"_deg", "deg"}};
+  std::string stem = name, unit;
+  for (const auto& [suffix, u] : units)
+    if (ends_with(name, suffix)) {
+      stem = name.substr(0, name.size() - suffix.size()), unit = u;
+      break;
+    }
+  if (name.rfind("band_", 0) == 0 && ends_with(name, "_end")) unit = "fraction of the length";
+  if (name.rfind("rigid_fraction_", 0) == 0) unit = "rigid resin's volume fraction";
+  std::replace(stem.begin(), stem.end(), '_', ' ');
+  if (stem == "youngs modulus") stem = "Young's modulus";
+  if (stem.rfind("span ", 0) == 0) stem = "span at control point " + stem.substr(5);
+  if (stem.rfind("rigid fraction ", 0) == 0) stem = "voxel blend at control point " + stem.substr(15);
+  return unit.empty() ? stem : stem + ", " + unit;
 }
 
 // The materials a material gene picks from, softest first; empty for any other gene.
@@ -38,7 +71,7 @@ const std::vector<FinMaterial>& material_choices(const ExperimentDef& e, const s
 
 // One scatter per gene: every valid evaluation's value against that gene.
 void write_landscapes(const ExperimentDef& e, const std::vector<std::vector<double>>& rows,
-                      const std::string& value_label, const std::filesystem::path& dir) {
+                      const ValueAxis& axis, const std::filesystem::path& dir) {
   const std::size_t n_genes = e.genes.size();
   // A deterministic thinning keeps the SVG small on long runs.
   const std::size_t stride = std::max<std::size_t>(1, rows.size() / 20000);
@@ -51,11 +84,12 @@ void write_landscapes(const ExperimentDef& e, const std::vector<std::vector<doub
     const double last = static_cast<double>(picks.size()) - 1;
     for (std::size_t i = 0; i < rows.size(); i += stride) {
       points.x.push_back(picks.empty() ? rows[i][g] : std::clamp(std::floor(rows[i][g]), 0.0, last));
-      points.y.push_back(rows[i][n_genes]);
+      points.y.push_back(rows[i][n_genes] * axis.scale);
     }
-    spec.title = "Fitness landscape: " + e.genes[g].name;
-    spec.x_label = picks.empty() ? e.genes[g].name : e.genes[g].name + " (softest to stiffest)";
-    spec.y_label = value_label;
+    spec.title = "Fitness landscape: every evaluation against " + gene_axis_label(e.genes[g].name);
+    spec.x_label = picks.empty() ? gene_axis_label(e.genes[g].name)
+                                 : gene_axis_label(e.genes[g].name) + ", softest to stiffest";
+    spec.y_label = axis.label;
     spec.series = {points};
     write_file_atomically((dir / ("landscape_" + e.genes[g].name + ".svg")).string(), render_svg(spec));
   }
@@ -115,9 +149,9 @@ void write_evolution_figures(const ExperimentDef& e, const std::string& history_
     }
     if (counted == 0) continue;
     best.x.push_back(g);
-    best.y.push_back(sense * b / counted);
+    best.y.push_back(sense * b / counted * axis.scale);
     mean.x.push_back(g);
-    mean.y.push_back(sense * m / counted);
+    mean.y.push_back(sense * m / counted * axis.scale);
   }
   const bool hill = e.algorithm == AlgorithmKind::kHillClimber;
   PlotSpec convergence;
@@ -129,7 +163,7 @@ void write_evolution_figures(const ExperimentDef& e, const std::string& history_
   const std::filesystem::path dir(out_dir);
   write_file_atomically((dir / "convergence.svg").string(), render_svg(convergence));
 
-  write_landscapes(e, rows, axis.label, dir);
+  write_landscapes(e, rows, axis, dir);
 }
 
 }  // namespace finforge

@@ -249,7 +249,7 @@ void write_results(const ExperimentDef& e, const nlohmann::json& experiment_json
       out["runs"].back()["cmaes"] = cmaes_summary(runs.lockstep[i].population, bounds);
     if (e.refine.enabled()) out["runs"].back()["best_segments"] = reported_segments(e, result, run.run);
   }
-  if (pareto != nullptr) pareto->finish(runs.lockstep, out);
+  if (pareto != nullptr) pareto->finish(runs.lockstep, result.refined, out);
   const ExperimentDef reported = as_reported(e, result, result.best.run);
   out["best"] = best_entry(reported, result.best.run, result.best.best);
   if (e.refine.enabled()) {

@@ -6,13 +6,18 @@ namespace finforge {
 
 const std::vector<ObjectiveInfo>& objective_catalogue() {
   static const std::vector<ObjectiveInfo> catalogue = {
-      {ObjectiveKind::kMeanSpeed, "mean_speed", "mean_speed_cm_s", true},
-      {ObjectiveKind::kSteadySpeed, "steady_speed", "steady_speed_cm_s", true},
-      {ObjectiveKind::kMeanServoPower, "mean_servo_power", "mean_servo_power_w", false},
-      {ObjectiveKind::kCostOfTransport, "cost_of_transport", "cost_of_transport", false},
-      {ObjectiveKind::kPeakServoTorque, "peak_servo_torque", "peak_servo_torque_n_m", false},
-      {ObjectiveKind::kWorstCaseSpeed, "worst_case_speed", "worst_case_speed_cm_s", true},
-      {ObjectiveKind::kSpeedLowerBound, "speed_lower_bound", "speed_lower_bound_cm_s", true},
+      {ObjectiveKind::kMeanSpeed, "mean_speed", "mean_speed_cm_s", true, "mean speed, cm/s"},
+      {ObjectiveKind::kSteadySpeed, "steady_speed", "steady_speed_cm_s", true, "steady speed, cm/s"},
+      {ObjectiveKind::kMeanServoPower, "mean_servo_power", "mean_servo_power_w", false,
+       "mean servo power, mW", 1e3},
+      {ObjectiveKind::kCostOfTransport, "cost_of_transport", "cost_of_transport", false,
+       "cost of transport (power / (m g v))"},
+      {ObjectiveKind::kPeakServoTorque, "peak_servo_torque", "peak_servo_torque_n_m", false,
+       "peak servo torque, mN m", 1e3},
+      {ObjectiveKind::kWorstCaseSpeed, "worst_case_speed", "worst_case_speed_cm_s", true,
+       "worst-case speed over the modulus range, cm/s"},
+      {ObjectiveKind::kSpeedLowerBound, "speed_lower_bound", "speed_lower_bound_cm_s", true,
+       "speed, 95 % lower bound, cm/s"},
   };
   return catalogue;
 }

@@ -26,6 +26,10 @@ struct ObjectiveInfo {
   std::string name;    // in experiment files: "mean_speed", ...
   std::string column;  // in outputs, with its unit: "mean_speed_cm_s", ...
   bool maximise = true;
+  // On a figure's axis: words and the unit a person reads (mW, not 5e-05 W), and the factor from the
+  // column's unit to it.
+  std::string axis_label;
+  double axis_scale = 1.0;
 };
 
 const std::vector<ObjectiveInfo>& objective_catalogue();

@@ -36,24 +36,30 @@ std::string objective_columns(const ExperimentDef& e) {
 }
 
 // Each member's legend entry: its material, or one of five equal modulus bands over the front.
-std::vector<std::string> colour_keys(const ExperimentDef& e, const std::vector<Individual>& members) {
+struct ColourKeys {
   std::vector<std::string> keys;
+  bool modulus_bands = false;
+};
+
+ColourKeys colour_keys(const ExperimentDef& e, const std::vector<Individual>& members) {
+  ColourKeys out;
   std::vector<double> moduli;
   for (const auto& m : members) {
     const FinDesign d = apply_genes(e, m.genes);
-    keys.push_back(d.fin.material.code);
+    out.keys.push_back(d.fin.material.code);
     moduli.push_back(d.fin.material.youngs_modulus_pa / 1e9);
   }
-  if (moduli.empty() || !keys.front().empty()) return keys;
+  if (moduli.empty() || !out.keys.front().empty()) return out;
   const auto [lo, hi] = std::minmax_element(moduli.begin(), moduli.end());
   const double width = (*hi - *lo) / 5.0;
   for (std::size_t i = 0; i < moduli.size(); ++i) {
     const int band = width > 0 ? std::min(4, static_cast<int>((moduli[i] - *lo) / width)) : 0;
     std::ostringstream s;
     s << std::setprecision(3) << "E " << *lo + band * width << "-" << *lo + (band + 1) * width << " GPa";
-    keys[i] = s.str();
+    out.keys[i] = s.str();
   }
-  return keys;
+  out.modulus_bands = true;
+  return out;
 }
 
 }  // namespace
@@ -158,75 +164,162 @@ void ParetoLog::after_generation(int generation, const std::vector<LockstepRun>&
   append(hypervolume_path_, volumes.str());
 }
 
-void ParetoLog::finish(const std::vector<LockstepRun>& runs, nlohmann::json& results) const {
+namespace {
+
+// A front member as front.json lists it: its genes, its objectives in their units, its stiffness.
+nlohmann::json front_entry(const ExperimentDef& e, const Individual& m) {
+  nlohmann::json objectives = nlohmann::json::object();
+  const std::vector<double> values = objectives_in_units(e, m.evaluation);
+  for (std::size_t k = 0; k < values.size(); ++k)
+    objectives[objective_info(e.objectives[k]).column] = values[k];
+  const FinDesign d = apply_genes(e, m.genes);
+  nlohmann::json entry = {{"genes", nlohmann::json::object()},
+                          {"objectives", objectives},
+                          {"fin_stiffness_n_m", fin_stiffness(d.fin)}};
+  for (std::size_t g = 0; g < e.genes.size(); ++g) entry["genes"][e.genes[g].name] = m.genes[g];
+  if (!d.fin.material.code.empty()) entry["material"] = d.fin.material.code;
+  return entry;
+}
+
+double hypervolume_of(const std::vector<Individual>& front, const std::vector<double>& reference) {
+  std::vector<ObjectiveVector> points;
+  for (const auto& m : front) points.push_back(m.evaluation.objectives);
+  return hypervolume(points, reference);
+}
+
+// The refined candidates' own front over all runs, each with its figures on the last chain it reached.
+std::vector<Individual> refined_front(const std::vector<RefinedCandidate>& refined) {
+  std::vector<Individual> candidates;
+  for (const RefinedCandidate& c : refined)
+    if (c.refined.valid) candidates.push_back({c.coarse.genes, c.refined});
+  return first_front(Population{candidates, 0, {}});
+}
+
+const RefinedCandidate& candidate_of(const std::vector<RefinedCandidate>& refined, const Individual& m) {
+  for (const RefinedCandidate& c : refined)
+    if (c.coarse.genes == m.genes && c.refined.valid) return c;
+  throw std::logic_error("a refined front member that no candidate has");
+}
+
+// Markers of one front, one series per material (or modulus band); modulus bands in a sequential
+// scale (soft is dark), materials in distinct hues.
+std::vector<PlotSeries> front_series(const ExperimentDef& e, const std::vector<Individual>& front,
+                                     const ColourKeys& keys) {
+  static const std::vector<std::string> hues = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd",
+                                                "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"};
+  static const std::vector<std::string> sequential = {"#3b0f70", "#3e4a89", "#26828e", "#35b779", "#b5de2b"};
+  const ObjectiveInfo &y = objective_info(e.objectives[0]), &x = objective_info(e.objectives[1]);
+  std::vector<PlotSeries> series;
+  std::vector<double> band_low;  // modulus bands: each series' lower end, to order the legend
+  for (std::size_t i = 0; i < front.size(); ++i) {
+    const std::string& key = keys.keys[i];
+    auto it = std::find_if(series.begin(), series.end(), [&](const auto& s) { return s.label == key; });
+    if (it == series.end()) {
+      series.push_back({key, {}, {}, {}, "", false, 3.0, 0.9});
+      band_low.push_back(keys.modulus_bands ? std::stod(key.substr(2)) : 0.0);
+      it = series.end() - 1;
+    }
+    const std::vector<double> values = objectives_in_units(e, front[i].evaluation);
+    it->x.push_back(values[1] * x.axis_scale);
+    it->y.push_back(values[0] * y.axis_scale);
+  }
+  std::vector<std::size_t> order(series.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](auto a, auto b) { return band_low[a] < band_low[b]; });
+  std::vector<PlotSeries> sorted;
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    sorted.push_back(series[order[i]]);
+    sorted.back().color = keys.modulus_bands ? sequential[i % sequential.size()] : hues[i % hues.size()];
+  }
+  if (sorted.size() > 10) {  // too many keys for a legend: one series, unlabelled
+    PlotSeries all{"front", {}, {}, {}, hues[0], false, 3.0, 0.9};
+    for (const auto& s : sorted) {
+      all.x.insert(all.x.end(), s.x.begin(), s.x.end());
+      all.y.insert(all.y.end(), s.y.begin(), s.y.end());
+    }
+    sorted = {all};
+  }
+  return sorted;
+}
+
+// front.svg: objective 0 up, objective 1 across; with refinement, the refined front in colour over
+// the coarse one in grey, so the move from one to the other shows.
+std::string front_figure(const ExperimentDef& e, const std::vector<Individual>& coarse,
+                         const std::vector<Individual>& refined, std::size_t runs, int converged) {
+  const bool is_refined = e.refine.enabled();
+  const std::vector<Individual>& shown = is_refined ? refined : coarse;
+  const ColourKeys keys = colour_keys(e, shown);
+  PlotSpec spec;
+  spec.series = front_series(e, shown, keys);
+  std::ostringstream title;
+  title << "Pareto front: " << shown.size() << " designs over " << runs << (runs == 1 ? " run" : " runs");
+  if (is_refined) {
+    PlotSeries grey{"coarse front, " + std::to_string(e.design.fin.segments) + " segments",
+                    {},
+                    {},
+                    {},
+                    "#b0b0b0",
+                    false,
+                    2.0,
+                    0.7};
+    for (const auto& s : front_series(e, coarse, colour_keys(e, coarse))) {
+      grey.x.insert(grey.x.end(), s.x.begin(), s.x.end());
+      grey.y.insert(grey.y.end(), s.y.begin(), s.y.end());
+    }
+    spec.series.insert(spec.series.begin(), grey);
+    title << ", refined on finer chains (" << converged << " of " << refined.size() << " converged)";
+  }
+  title << " (colour: " << (keys.modulus_bands ? "modulus" : "material") << ")";
+  spec.title = title.str();
+  spec.x_label = objective_info(e.objectives[1]).axis_label;
+  spec.y_label = objective_info(e.objectives[0]).axis_label;
+  return render_svg(spec);
+}
+
+}  // namespace
+
+void ParetoLog::finish(const std::vector<LockstepRun>& runs, const std::vector<RefinedCandidate>& refined,
+                       nlohmann::json& results) const {
   // The front over all runs: every run's first front, merged and sorted again.
   std::vector<Individual> candidates;
   for (const auto& run : runs)
     for (auto& m : first_front(run.population)) candidates.push_back(std::move(m));
   const std::vector<Individual> merged = first_front(Population{candidates, 0, {}});
   nlohmann::json front = nlohmann::json::array();
-  for (const auto& m : merged) {
-    nlohmann::json objectives = nlohmann::json::object();
-    const std::vector<double> values = objectives_in_units(e_, m.evaluation);
-    for (std::size_t k = 0; k < values.size(); ++k)
-      objectives[objective_info(e_.objectives[k]).column] = values[k];
-    const FinDesign d = apply_genes(e_, m.genes);
-    nlohmann::json entry = {{"genes", nlohmann::json::object()},
-                            {"objectives", objectives},
-                            {"fin_stiffness_n_m", fin_stiffness(d.fin)}};
-    for (std::size_t g = 0; g < e_.genes.size(); ++g) entry["genes"][e_.genes[g].name] = m.genes[g];
-    if (!d.fin.material.code.empty()) entry["material"] = d.fin.material.code;
-    front.push_back(entry);
-  }
+  for (const auto& m : merged) front.push_back(front_entry(e_, m));
   nlohmann::json reference = nlohmann::json::object();
   const std::vector<double> ref_units = reference_in_units();
   for (std::size_t k = 0; k < ref_units.size(); ++k)
     reference[objective_info(e_.objectives[k]).column] = ref_units[k];
+  nlohmann::json file = {{"reference", reference}, {"front", front}};
   results["front"] = front;
   results["hypervolume_reference"] = reference;
-  results["hypervolume"] = hypervolume(
-      [&] {
-        std::vector<ObjectiveVector> points;
-        for (const auto& m : merged) points.push_back(m.evaluation.objectives);
-        return points;
-      }(),
-      reference_);
-  write_file_atomically((dir_ / "front.json").string(),
-                        nlohmann::json{{"reference", reference}, {"front", front}}.dump(2) + "\n");
+  results["hypervolume"] = hypervolume_of(merged, reference_);
 
-  // The figure: objective 0 up, objective 1 across, one colour per material (or modulus band).
-  static const std::vector<std::string> palette = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd",
-                                                   "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"};
-  std::vector<PlotSeries> series;
-  const std::vector<std::string> keys = colour_keys(e_, merged);
-  for (std::size_t i = 0; i < merged.size(); ++i) {
-    const Individual& m = merged[i];
-    const std::string& key = keys[i];
-    auto it = std::find_if(series.begin(), series.end(), [&](const auto& s) { return s.label == key; });
-    if (it == series.end()) {
-      series.push_back({key, {}, {}, {}, palette[series.size() % palette.size()], false, 3.0, 0.9});
-      it = series.end() - 1;
+  // Refined: the reported front is the refined one; the coarse one stays beside it, named so.
+  const std::vector<Individual> refined_members = refined_front(refined);
+  int settled = 0;
+  if (e_.refine.enabled()) {
+    nlohmann::json fine = nlohmann::json::array();
+    for (const auto& m : refined_members) {
+      const RefinedCandidate& c = candidate_of(refined, m);
+      settled += c.converged ? 1 : 0;
+      fine.push_back(front_entry(e_, m));
+      fine.back()["segments"] = c.segments;
+      fine.back()["converged"] = c.converged;
+      fine.back()["coarse_objectives"] = front_entry(e_, c.coarse).at("objectives");
     }
-    const std::vector<double> values = objectives_in_units(e_, m.evaluation);
-    it->x.push_back(values[1]);
-    it->y.push_back(values[0]);
-  }
-  if (series.size() > 10) {  // too many keys for a legend: one series, unlabelled
-    PlotSeries all{"front", {}, {}, {}, palette[0], false, 3.0, 0.9};
-    for (const auto& s : series) {
-      all.x.insert(all.x.end(), s.x.begin(), s.x.end());
-      all.y.insert(all.y.end(), s.y.begin(), s.y.end());
+    for (nlohmann::json* j : {&file, &results}) {
+      (*j)["coarse_front"] = front;
+      (*j)["coarse_segments"] = e_.design.fin.segments;
+      (*j)["front"] = fine;
     }
-    series = {all};
+    results["coarse_hypervolume"] = results["hypervolume"];
+    results["hypervolume"] = hypervolume_of(refined_members, reference_);
   }
-  PlotSpec spec;
-  spec.title = "Pareto front (" + std::to_string(merged.size()) + " designs over " +
-               std::to_string(runs.size()) +
-               " runs; colour: " + (e_.printable ? "material" : "modulus, GPa") + ")";
-  spec.x_label = objective_info(e_.objectives[1]).column;
-  spec.y_label = objective_info(e_.objectives[0]).column;
-  spec.series = series;
-  write_file_atomically((dir_ / "front.svg").string(), render_svg(spec));
+  write_file_atomically((dir_ / "front.json").string(), file.dump(2) + "\n");
+  write_file_atomically((dir_ / "front.svg").string(),
+                        front_figure(e_, merged, refined_members, runs.size(), settled));
 }
 
 }  // namespace finforge

@@ -7,8 +7,10 @@
 //                      results.json, of the population's first front (NSGA-II's truncation by crowding
 //                      may lose a little of it) and of every non-dominated design evaluated so far (never
 //                      less than the generation before)
-// DIR/front.json       the final non-dominated front over all runs, and each run's
-// DIR/front.svg        the first objective against the second, coloured by material or modulus
+// DIR/front.json       the final non-dominated front over all runs (refined experiments: the refined
+//                      candidates' front on their converged chains, and the coarse one as "coarse_front")
+// DIR/front.svg        the first objective against the second, coloured by material or modulus (refined:
+//                      over the coarse front in grey)
 #pragma once
 
 #include <filesystem>
@@ -16,6 +18,7 @@
 #include <vector>
 
 #include "evolve/experiment.h"
+#include "evolve/refinement.h"
 #include "optim/lockstep.h"
 
 namespace finforge {
@@ -29,7 +32,10 @@ class ParetoLog {
   void after_generation(int generation, const std::vector<LockstepRun>& runs);
   nlohmann::json checkpoint() const;
   // front.json and front.svg; the front, the reference and each run's last hypervolume into `results`.
-  void finish(const std::vector<LockstepRun>& runs, nlohmann::json& results) const;
+  // A refined experiment reports the refined candidates' front (their figures on a converged chain)
+  // and keeps the coarse one as "coarse_front".
+  void finish(const std::vector<LockstepRun>& runs, const std::vector<RefinedCandidate>& refined,
+              nlohmann::json& results) const;
   // The reference point in objective units (resolved after generation 0).
   std::vector<double> reference_in_units() const;
 

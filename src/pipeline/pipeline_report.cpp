@@ -209,8 +209,10 @@ std::string stiffness_profile_svg(const FinDef& fin) {
   }
   PlotSpec spec;
   spec.title = "Bending stiffness EI(s) along the chord, by band";
-  spec.x_label = "chord position (cm from the servo)";
-  spec.y_label = "EI (N m^2)";
+  spec.x_label = "chord position from the servo, cm";
+  spec.y_label = "bending stiffness EI, N m^2";
+  spec.log_y =
+      true;  // a soft hinge band is orders of magnitude below a rigid one: a line at 0 on a linear axis
   spec.series = series;
   return render_svg(spec);
 }
@@ -316,7 +318,7 @@ void write_head_and_evolution(std::ostream& o, const PipelineDef& p, const Stage
   std::sort(landscapes.begin(), landscapes.end());
   o << "<div class=\"grid\">";  // two a row: a dozen genes' landscapes in one column read as a log
   for (const auto& path : landscapes)
-    o << svg_image(read_file(path), "landscape " + path.stem().string()) << '\n';
+    o << svg_image(read_file(path), "fitness landscape of " + path.stem().string().substr(10)) << '\n';
   o << "</div>\n";
   o << "<details><summary>the experiment as run</summary><pre>"
     << xml_escape(experiment_to_json(p.experiment).dump(2)) << "</pre></details>\n";

@@ -14,7 +14,7 @@ namespace finforge::python {
 namespace {
 
 py::dict match(const py::object& modulus_gpa, const py::object& design_object, int top, const MatchOptions& o,
-               const std::shared_ptr<const MaterialDatabase>& db) {
+               const std::shared_ptr<const MaterialDatabase>& db, const py::object& progress) {
   std::optional<FinDesign> design;
   if (!design_object.is_none()) design = to_design(design_object, "design", db.get());
   double target = 0.0;
@@ -35,18 +35,22 @@ py::dict match(const py::object& modulus_gpa, const py::object& design_object, i
   if (o.threads < 0)
     throw InputError("threads: " + std::to_string(o.threads) + " is out of range (expected >= 0)");
   nlohmann::json report_json;
-  run_interruptible([&](const std::function<void()>& interrupt) {
-    MatchReport report = rank_materials(*db, target);
-    if (design) {
-      FinDesign at_target = *design;
-      at_target.fin.material.youngs_modulus_pa = target;
-      MatchOptions options = o;
-      options.interrupt = &interrupt;  // Ctrl-C stops the 100-odd simulations of a match
-      predict_matches(*db, at_target, options, report);
-    }
-    if (report.matches.size() > static_cast<std::size_t>(top)) report.matches.resize(top);
-    report_json = match_report_to_json(report);
-  });
+  ProgressRelay relay(progress);
+  run_interruptible(
+      [&](const std::function<void()>& interrupt) {
+        MatchReport report = rank_materials(*db, target);
+        if (design) {
+          FinDesign at_target = *design;
+          at_target.fin.material.youngs_modulus_pa = target;
+          MatchOptions options = o;
+          options.interrupt = &interrupt;  // Ctrl-C stops the 100-odd simulations of a match
+          options.progress = relay.hook();
+          predict_matches(*db, at_target, options, report);
+        }
+        if (report.matches.size() > static_cast<std::size_t>(top)) report.matches.resize(top);
+        report_json = match_report_to_json(report);
+      },
+      relay.poll());
   return from_json(report_json);
 }
 
@@ -76,7 +80,7 @@ void bind_materials(py::module_& parent) {
       "match",
       [](const py::object& modulus_gpa, const py::object& design, int top, bool robust, int samples,
          std::uint64_t seed, int threads, const std::string& rank, const std::vector<std::string>& resins,
-         const py::object& database, const py::object& printer) {
+         const py::object& progress, const py::object& database, const py::object& printer) {
         MatchOptions o;
         o.robust = robust;
         o.samples = samples;
@@ -86,19 +90,21 @@ void bind_materials(py::module_& parent) {
           throw InputError("rank: '" + rank + "' is not known (expected stiffness or speed)");
         o.fastest = rank == "speed";
         if (o.fastest && design.is_none()) throw InputError("rank: speed given without design");
-        return match(modulus_gpa, design, top, o, load_database(database, printer, resins));
+        return match(modulus_gpa, design, top, o, load_database(database, printer, resins), progress);
       },
       py::kw_only(), py::arg("modulus_gpa") = py::none(), py::arg("design") = py::none(), py::arg("top") = 5,
       py::arg("robust") = false, py::arg("samples") = 0, py::arg("seed") = 1, py::arg("threads") = 0,
       py::arg("rank") = "stiffness", py::arg("resins") = std::vector<std::string>{},
-      py::arg("database") = py::none(), py::arg("printer") = py::none(),
+      py::arg("progress") = py::none(), py::arg("database") = py::none(), py::arg("printer") = py::none(),
       R"(Rank printable materials against a modulus (GPa; default: the design's), as `materials match --json`.
 
 With a design, each match also has its K-matched printed thickness and the predicted speed range
 (cm/s) over the material's modulus range; robust=True also varies the thickness by the printer's
 error and ranks by the worst case (samples extra seeded draws per material, 0 .. 1000). rank="speed"
 puts each material at its fastest printable thickness and ranks by predicted speed; resins=[...] is
-the printer's state (the CLI's --resins): only the grades those resins jet are offered.)");
+the printer's state (the CLI's --resins): only the grades those resins jet are offered. progress:
+called on this thread as each batch of simulations goes, with {"done": ..., "total": ...} (of that
+batch); raise in it to stop.)");
   m.def(
       "apply",
       [](const py::object& design, const std::string& material, bool keep_stiffness,

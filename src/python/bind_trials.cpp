@@ -128,8 +128,8 @@ void bind_next(py::module_& m) {
       "next",
       [](const py::object& calibrated, const py::object& out, int fins,
          const std::vector<std::string>& resins, const std::vector<double>& thicknesses_mm, int replicates,
-         double sd_cm_s, bool random, std::uint64_t seed, int threads, const py::object& database,
-         const py::object& printer) {
+         double sd_cm_s, bool random, std::uint64_t seed, int threads, const py::object& progress,
+         const py::object& database, const py::object& printer) {
         const std::shared_ptr<const MaterialDatabase> database_ptr = load_database(database, printer);
         const MaterialDatabase& db = *database_ptr;
         const FinDesign model = to_design(calibrated, "calibrated", &db);
@@ -153,24 +153,30 @@ void bind_next(py::module_& m) {
         def.threads = threads;
         validate(def);
         const OutputFolderLock lock(dir, "out");
-        run_interruptible([&](const std::function<void()>& interrupt) {  // Ctrl-C stops the predictions
-          NextOptions with_interrupt = o;
-          with_interrupt.interrupt = &interrupt;
-          write_next_fins(
-              choose_next_fins(db, model, printable_candidates(db, model, with_interrupt), with_interrupt),
-              def, db, dir);
-        });
+        ProgressRelay relay(progress);
+        run_interruptible(
+            [&](const std::function<void()>& interrupt) {  // Ctrl-C stops the predictions
+              NextOptions with_interrupt = o;
+              with_interrupt.interrupt = &interrupt;
+              with_interrupt.progress = relay.hook();
+              write_next_fins(choose_next_fins(db, model, printable_candidates(db, model, with_interrupt),
+                                               with_interrupt),
+                              def, db, dir);
+            },
+            relay.poll());
         return from_json(read_json_file((fs::path(dir) / "next.json").string()));
       },
       py::arg("calibrated"), py::kw_only(), py::arg("out"), py::arg("fins") = 3,
       py::arg("resins") = std::vector<std::string>{}, py::arg("thicknesses_mm") = std::vector<double>{},
       py::arg("replicates") = 5, py::arg("sd_cm_s") = 0.3, py::arg("random") = false, py::arg("seed") = 1,
-      py::arg("threads") = 0, py::arg("database") = py::none(), py::arg("printer") = py::none(),
+      py::arg("threads") = 0, py::arg("progress") = py::none(), py::arg("database") = py::none(),
+      py::arg("printer") = py::none(),
       R"(Which fins to print next (the CLI's `finforge trials next`): the predicted optimum, then greedy
 D-optimal picks on the calibrated coefficients, from every material of the resin pair (default: the
 calibrated fin's and the tab's) at each thickness (default 1, 1.5, 2 mm). Writes the picks' designs,
 next.json and a blind plan into `out`; returns next.json's contents (every candidate's predicted speed
-with its 95 % interval, sensitivity and pick).)");
+with its 95 % interval, sensitivity and pick). progress: called on this thread as the candidates'
+simulations go, with {"done": ..., "total": ...}; raise in it to stop.)");
 }
 
 }  // namespace

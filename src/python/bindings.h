@@ -5,9 +5,11 @@
 
 #include <functional>
 #include <memory>
+#include <mutex>
 #include <optional>
 
 #include "materials/material_database.h"
+#include "sim/batch.h"
 #include "sim/fin_design.h"
 
 namespace finforge::python {
@@ -42,6 +44,26 @@ void with_gil(const std::function<void()>& python);
 // only one that sees signals) checks for Ctrl-C every 50 ms. `body` passes `interrupt` to its
 // simulations (SimulationOptions::interrupt, MatchOptions::interrupt); after a signal every call of it
 // throws, so the workers stop within one interrupt interval and the Python exception is raised here.
-void run_interruptible(const std::function<void(const std::function<void()>& interrupt)>& body);
+// `poll`, when given, runs on Python's thread with the GIL every 50 ms while `body` runs and once after
+// it: a progress callback, so that Python is never called from a worker thread. What it raises stops
+// `body` as Ctrl-C does and is raised here.
+void run_interruptible(const std::function<void(const std::function<void()>& interrupt)>& body,
+                       const std::function<void()>& poll = {});
+
+// A `progress=` callback fed from a batch of simulations: the workers count through hook(), and
+// run_interruptible's poll calls the callback with {"done": ..., "total": ...} when the count moved.
+class ProgressRelay {
+ public:
+  explicit ProgressRelay(const pybind11::object& callback);  // None, or a callable (else an InputError)
+  const BatchProgress* hook() const { return callback_.is_none() ? nullptr : &hook_; }
+  std::function<void()> poll();  // empty without a callback
+
+ private:
+  pybind11::object callback_;
+  std::mutex count_;  // the workers' count, read by Python's thread
+  std::size_t done_ = 0, total_ = 0;
+  std::size_t reported_done_ = 0, reported_total_ = 0;  // what the callback last saw
+  BatchProgress hook_;
+};
 
 }  // namespace finforge::python

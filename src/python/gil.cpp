@@ -5,6 +5,7 @@
 #include <optional>
 #include <thread>
 
+#include "core/error.h"
 #include "python/bindings.h"
 
 namespace py = pybind11;
@@ -50,7 +51,8 @@ void with_gil(const std::function<void()>& python) {
   }
 }
 
-void run_interruptible(const std::function<void(const std::function<void()>& interrupt)>& body) {
+void run_interruptible(const std::function<void(const std::function<void()>& interrupt)>& body,
+                       const std::function<void()>& poll) {
   std::atomic<bool> stop = false;
   const std::function<void()> interrupt = [&stop] {
     if (stop.load(std::memory_order_relaxed)) throw Interrupted{};
@@ -82,6 +84,13 @@ void run_interruptible(const std::function<void(const std::function<void()>& int
         if (PyErr_CheckSignals() != 0) {
           raised.emplace();  // fetches KeyboardInterrupt (or what the handler raised)
           stop = true;
+        } else if (poll) {
+          try {
+            poll();
+          } catch (py::error_already_set& e) {
+            raised.emplace(std::move(e));
+            stop = true;
+          }
         }
       }
       lock.lock();
@@ -91,6 +100,33 @@ void run_interruptible(const std::function<void(const std::function<void()>& int
   }
   if (raised) throw std::move(*raised);
   if (error) std::rethrow_exception(error);
+  if (poll) poll();  // the last count
+}
+
+ProgressRelay::ProgressRelay(const py::object& callback) : callback_(callback) {
+  if (!callback_.is_none() && !PyCallable_Check(callback_.ptr()))
+    throw InputError("progress: not callable (expected a function taking one dict)");
+  hook_ = [this](std::size_t done, std::size_t total) {
+    const std::lock_guard lock(count_);
+    done_ = done, total_ = total;
+  };
+}
+
+std::function<void()> ProgressRelay::poll() {
+  if (callback_.is_none()) return {};
+  return [this] {
+    std::size_t done = 0, total = 0;
+    {
+      const std::lock_guard lock(count_);
+      done = done_, total = total_;
+    }
+    if (done == 0 || (done == reported_done_ && total == reported_total_)) return;
+    reported_done_ = done, reported_total_ = total;
+    py::dict d;
+    d["done"] = done;
+    d["total"] = total;
+    callback_(d);
+  };
 }
 
 }  // namespace finforge::python

@@ -98,8 +98,8 @@ PlotSpec sweep_figure(const ModulusSweep& sweep) {
   }
   PlotSpec spec;
   spec.title = std::string(model_name(sweep.model)) + ": speed against Young's modulus";
-  spec.x_label = "Young's modulus (GPa)";
-  spec.y_label = "speed (cm/s)";
+  spec.x_label = "Young's modulus, GPa";
+  spec.y_label = "speed, cm/s";
   spec.series = {line};
   return spec;
 }

@@ -111,7 +111,8 @@ NextChoice choose_next_fins(const MaterialDatabase& db, const FinDesign& calibra
   ThreadPool pool(resolve_thread_count(o.threads));
   std::vector<FinDesign> designs;
   for (const auto& c : candidates) designs.push_back(c.design);
-  const std::vector<SpeedInterval> intervals = predict_speed_intervals(db, designs, pool, o.interrupt);
+  const std::vector<SpeedInterval> intervals =
+      predict_speed_intervals(db, designs, pool, o.interrupt, o.progress);
   for (std::size_t i = 0; i < candidates.size(); ++i) candidates[i].interval = intervals[i];
   for (std::size_t i = 1; i < candidates.size(); ++i)
     if (candidates[i].interval.nominal_cm_s > candidates[choice.optimum].interval.nominal_cm_s)

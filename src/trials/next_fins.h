@@ -19,6 +19,7 @@
 
 #include "materials/material_database.h"
 #include "materials/speed_interval.h"
+#include "sim/batch.h"
 #include "sim/fin_design.h"
 #include "trials/trial_plan.h"
 
@@ -34,6 +35,7 @@ struct NextOptions {
   std::uint64_t seed = 1;  // random picks only
   int threads = 0;
   const std::function<void()>* interrupt = nullptr;  // every simulation's (Python's Ctrl-C); not owned
+  const BatchProgress* progress = nullptr;           // after each of the candidates' simulations; not owned
 };
 
 // The seed of a round's random picks: the given seed mixed with the calibrated design (its coefficients

@@ -316,8 +316,8 @@ nlohmann::json analysis_to_json(const TrialAnalysis& a) {
 std::string analysis_figure_svg(const TrialAnalysis& a) {
   PlotSpec spec;
   spec.title = "Measured (mean +- 95 % CI) and predicted speed per fin";
-  spec.x_label = "fin (in plan order)";
-  spec.y_label = "speed (cm/s)";
+  spec.x_label = "fin, in plan order";
+  spec.y_label = "speed, cm/s";
   spec.width = std::max(640, 110 * static_cast<int>(a.fins.size()));
   PlotSeries bars{"measured", {}, {}, {}, "#7f9fc8", false, 0, 1.0, 0.55};
   PlotSeries predicted{"predicted (simulator)", {}, {}, {}, "#d62728", false, 5, 1.0, 0};

@@ -75,6 +75,33 @@ void expect_well_formed_pages(const std::filesystem::path& root, int min_pages) 
   EXPECT_EQ(r.status, 0) << r.out;
 }
 
+// Every chart under `root` keeps its legend off the data and labels its axes with units
+// (tests/support/figure_check.py), and there are at least `min_charts` of them.
+void expect_readable_charts(const std::filesystem::path& root, int min_charts) {
+  const CommandResult r =
+      capture_stdout("/usr/bin/python3 " FINFORGE_SOURCE_DIR "/tests/support/figure_check.py " +
+                     root.string() + " " + std::to_string(min_charts));
+  EXPECT_EQ(r.status, 0) << r.out;
+}
+
+TEST(Readme, TheFigureCheckFindsALegendOnTheDataAndAnAxisWithoutAUnit) {
+  const auto root = scratch_dir("figure_check");
+  std::ofstream(root / "chart.svg")
+      << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"640\" height=\"400\">"
+         "<rect x=\"70\" y=\"40\" width=\"550\" height=\"305\" fill=\"none\" stroke=\"#333\"/>"
+         "<polyline fill=\"none\" stroke=\"#d62728\" points=\"70,345 620,40 \"/>"
+         "<rect x=\"500\" y=\"44\" width=\"100\" height=\"40\" fill=\"white\" fill-opacity=\"0.85\" "
+         "class=\"legend\"/>"
+         "<text x=\"345\" y=\"388\" text-anchor=\"middle\">youngs_modulus_gpa</text>"
+         "<text transform=\"translate(16,192) rotate(-90)\" text-anchor=\"middle\">speed, cm/s</text></svg>";
+  const CommandResult r = capture_stdout(
+      "/usr/bin/python3 " FINFORGE_SOURCE_DIR "/tests/support/figure_check.py " + root.string());
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.out.find("the legend touches 1 plotted mark"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("the x axis label 'youngs_modulus_gpa' has no unit"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("the y axis"), std::string::npos) << r.out;
+}
+
 TEST(Readme, TheWellFormedCheckFindsABrokenPage) {
   const auto root = scratch_dir("wellformed");
   std::ofstream(root / "figure.svg") << "<svg><text>a \x01 b</text></svg>";
@@ -87,10 +114,10 @@ TEST(Readme, TheWellFormedCheckFindsABrokenPage) {
 }
 
 // Runs each command in a scratch folder laid out as the repository root (build/finforge, examples/,
-// and `module_dir` as build/python when given); each must exit 0, and every page they write must be
-// well-formed.
+// and `module_dir` as build/python when given); each must exit 0, every page they write must be
+// well-formed, and every chart readable.
 void run_in_scratch(const std::string& name, const std::vector<std::string>& commands, int min_pages,
-                    const std::filesystem::path& module_dir = {}) {
+                    int min_charts, const std::filesystem::path& module_dir = {}) {
   const auto root = scratch_dir(name);
   std::filesystem::create_directories(root / "build");
   std::filesystem::create_directories(root / "out");
@@ -106,12 +133,13 @@ void run_in_scratch(const std::string& name, const std::vector<std::string>& com
                                                          << read_text(root / "out" / "last_error.txt");
   }
   expect_well_formed_pages(root, min_pages);
+  if (min_charts > 0) expect_readable_charts(root, min_charts);
 }
 
 TEST(Readme, EveryCommandShownRunsAndSucceeds) {
   const auto commands = readme_commands("./build/finforge ");
   ASSERT_GE(commands.size(), 15u);
-  run_in_scratch("readme", commands, 50);  // 53 pages today
+  run_in_scratch("readme", commands, 50, 45);  // 53 pages and 49 charts today
 }
 
 // The "From Python" section's commands, against the module built beside the binary (absent from the
@@ -121,7 +149,7 @@ TEST(Readme, EveryPythonCommandShownRunsAndSucceeds) {
   if (!std::filesystem::exists(module_dir / "finforge")) GTEST_SKIP() << "no Python module in this build";
   const auto commands = readme_commands("PYTHONPATH=$PWD/build/python /usr/bin/python3 ");
   ASSERT_GE(commands.size(), 3u);
-  run_in_scratch("readme_python", commands, 1, module_dir);
+  run_in_scratch("readme_python", commands, 1, 0, module_dir);
 }
 
 }  // namespace

@@ -180,7 +180,7 @@ TEST(EvolutionFigures, AMaterialGenesLandscapeIsLabelledByTheMaterialsCodes) {
   for (const FinMaterial& m : e.materials)
     EXPECT_NE(svg.find(">" + m.code + "</text>"), std::string::npos) << m.code;
   EXPECT_NE(svg.find("rotate(-45)"), std::string::npos);  // too many codes to sit side by side
-  EXPECT_NE(svg.find("material (softest to stiffest)"), std::string::npos);
+  EXPECT_NE(svg.find("material, softest to stiffest"), std::string::npos);
   std::set<std::string> columns;  // the points' x: one per material picked (0, 3, 7)
   for (std::size_t at = svg.find("<circle cx=\""); at != std::string::npos;
        at = svg.find("<circle cx=\"", at + 1))

@@ -11,6 +11,7 @@
 #include "core/json_reader.h"
 #include "evolve/evolution_runner.h"
 #include "evolve/evolution_test_support.h"
+#include "evolve/objectives.h"
 #include "materials/material_database.h"
 #include "optim/pareto.h"
 #include "sim/design_io.h"
@@ -165,6 +166,47 @@ TEST(Refinement, RefinesEachRunsFirstFrontUntilEveryObjectiveSettles) {
   EXPECT_EQ(simulate(make_model(best)).mean_speed_m_s * 100.0, r.best.best.evaluation.fitness);
   run_evolution(e, evolution_options(three, 3));
   EXPECT_EQ(evolution_outputs(dir, true), evolution_outputs(three, true));
+}
+
+// The reported front is the refined one: front.json's "front" holds the refined candidates that no other
+// refined candidate dominates, with their figures on their own chains, and the coarse front is kept as
+// "coarse_front"; the figure draws both, the coarse one in grey, with axes in units a person reads.
+TEST(Refinement, TheReportedFrontIsTheRefinedCandidatesFront) {
+  const auto dir = scratch_dir("refine_front");
+  const ExperimentDef e = small_refined_nsga2();
+  const EvolutionResult r = run_evolution(e, evolution_options(dir, 2));
+  const nlohmann::json file = read_json_file((dir / "front.json").string());
+  const nlohmann::json results = read_json_file((dir / "results.json").string());
+  EXPECT_EQ(file.at("front"), results.at("front"));
+  EXPECT_EQ(file.at("coarse_front"), results.at("coarse_front"));
+  EXPECT_EQ(file.at("coarse_segments"), 3);
+  ASSERT_FALSE(file.at("front").empty());
+  std::vector<std::vector<double>> shown;
+  for (const nlohmann::json& m : file.at("front")) {
+    const double speed = m.at("objectives").at("mean_speed_cm_s").get<double>();
+    const double power = m.at("objectives").at("mean_servo_power_w").get<double>();
+    const auto c = std::find_if(r.refined.begin(), r.refined.end(), [&](const RefinedCandidate& k) {
+      return k.coarse.genes[0] == m.at("genes").at("youngs_modulus_gpa").get<double>();
+    });
+    ASSERT_NE(c, r.refined.end()) << m.dump();
+    EXPECT_EQ(speed, c->refined.fitness);  // the refined figure, not the coarse one
+    EXPECT_EQ(m.at("segments"), c->segments);
+    EXPECT_GT(c->segments, 3);
+    EXPECT_EQ(m.at("converged"), c->converged);
+    EXPECT_EQ(m.at("coarse_objectives").at("mean_speed_cm_s").get<double>(), c->coarse.evaluation.fitness);
+    shown.push_back({speed, -power});
+  }
+  for (const RefinedCandidate& c : r.refined) {  // nothing refined dominates a member shown
+    if (!c.refined.valid) continue;
+    const std::vector<double> p = {c.refined.fitness, -objectives_in_units(e, c.refined)[1]};
+    for (const auto& m : shown) EXPECT_FALSE(dominates(p, m));
+  }
+  EXPECT_LE(file.at("front").size(), r.refined.size());
+  EXPECT_TRUE(results.contains("coarse_hypervolume"));
+  const std::string svg = read_text(dir / "front.svg");
+  EXPECT_NE(svg.find("coarse front, 3 segments"), std::string::npos);
+  EXPECT_NE(svg.find("mean servo power, mW"), std::string::npos);
+  EXPECT_NE(svg.find("refined on finer chains ("), std::string::npos);
 }
 
 }  // namespace

@@ -19,6 +19,30 @@ def test_match_equals_the_cli_json():
     assert len(expected["matches"]) == 5
 
 
+def test_match_progress_is_called_on_this_thread_and_can_stop_the_match():
+    import threading
+    design = EXAMPLES / "paper_fin.json"
+    seen = []
+    main = threading.get_ident()
+    r = finforge.materials.match(design=design, top=3, rank="speed",
+                                 progress=lambda p: seen.append((p["done"], p["total"], threading.get_ident())))
+    assert r == finforge.materials.match(design=design, top=3, rank="speed")  # it moves no number
+    assert seen and all(t == main for _, _, t in seen)
+    assert all(0 < d <= total for d, total, _ in seen)
+    assert seen[-1][0] == seen[-1][1]  # the last batch's last count
+
+    class Stop(Exception):
+        pass
+
+    def stop(p):
+        raise Stop()
+    try:
+        finforge.materials.match(design=design, rank="speed", progress=stop)
+        assert False, "the match ran on"
+    except Stop:
+        pass
+
+
 def test_apply_writes_what_the_cli_writes(scratch):
     design = EXAMPLES / "paper_fin.json"
     cli("materials", "apply", design, "--material", "FLX9895-DM", "--keep-stiffness", "--out", scratch / "c.json")

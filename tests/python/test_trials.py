@@ -106,8 +106,10 @@ def test_next_equals_the_cli_and_calibration_reports_its_uncertainty(scratch):
     assert lo < u["fitted"][0]["value"] < hi
     calibrated = scratch / "a" / "calibrated.json"
     cli("trials", "next", calibrated, "--fins", "2", "--out", scratch / "cli")
-    n = finforge.trials.next(calibrated, out=scratch / "py", fins=2)
+    seen = []
+    n = finforge.trials.next(calibrated, out=scratch / "py", fins=2, progress=seen.append)
     assert (scratch / "py" / "next.json").read_bytes() == (scratch / "cli" / "next.json").read_bytes()
+    assert seen and seen[-1]["done"] == seen[-1]["total"] > 0  # every candidate's simulations counted
     picked = sorted((c for c in n["candidates"] if "pick" in c), key=lambda c: c["pick"])
     assert len(picked) == 2 and picked[0]["predicted_optimum"]
     # A calibrated design's simulate carries its interval, as the CLI's.
