@@ -58,7 +58,8 @@ struct Frame {
   }
 };
 
-// The range of every finite point and error bar, widened to include y = 0 and a 5 % headroom.
+// The range of every point the axes can show and its error bar, widened to include y = 0 and a 5 % headroom
+// (a log axis: to whole decades).
 Frame frame_for(const PlotSpec& spec) {
   Frame f;
   f.log_x = spec.log_x;

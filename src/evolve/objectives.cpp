@@ -11,7 +11,7 @@ const std::vector<ObjectiveInfo>& objective_catalogue() {
       {ObjectiveKind::kMeanServoPower, "mean_servo_power", "mean_servo_power_w", false,
        "mean servo power, mW", 1e3},
       {ObjectiveKind::kCostOfTransport, "cost_of_transport", "cost_of_transport", false,
-       "cost of transport (power / (m g v))"},
+       "cost of transport, dimensionless (power / (m g v))"},
       {ObjectiveKind::kPeakServoTorque, "peak_servo_torque", "peak_servo_torque_n_m", false,
        "peak servo torque, mN m", 1e3},
       {ObjectiveKind::kWorstCaseSpeed, "worst_case_speed", "worst_case_speed_cm_s", true,
