@@ -36,10 +36,6 @@ ValueAxis value_axis(const ExperimentDef& e) {
   return {1, 1.0, objective_info(fitness).axis_label, 1.0};
 }
 
-bool ends_with(const std::string& s, const std::string& tail) {
-  return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
-}
-
 // A gene's axis: its quantity in words and its unit, from its name, whose suffix is the design file's
 // unit ("youngs_modulus_gpa" -> "Young's modulus, GPa"); a fraction says of what.
 std::string gene_axis_label(const std::string& name) {
@@ -47,16 +43,16 @@ std::string gene_axis_label(const std::string& name) {
       {"_gpa", "GPa"}, {"_mpa", "MPa"}, {"_cm", "cm"}, {"_mm", "mm"}, {"_hz", "Hz"}, {"_deg", "deg"}};
   std::string stem = name, unit;
   for (const auto& [suffix, u] : units)
-    if (ends_with(name, suffix)) {
+    if (name.ends_with(suffix)) {
       stem = name.substr(0, name.size() - suffix.size()), unit = u;
       break;
     }
-  if (name.rfind("band_", 0) == 0 && ends_with(name, "_end")) unit = "fraction of the length";
-  if (name.rfind("rigid_fraction_", 0) == 0) unit = "rigid resin's volume fraction";
+  if (name.starts_with("band_") && name.ends_with("_end")) unit = "fraction of the length";
+  if (name.starts_with("rigid_fraction_")) unit = "rigid resin's volume fraction";
   std::replace(stem.begin(), stem.end(), '_', ' ');
   if (stem == "youngs modulus") stem = "Young's modulus";
-  if (stem.rfind("span ", 0) == 0) stem = "span at control point " + stem.substr(5);
-  if (stem.rfind("rigid fraction ", 0) == 0) stem = "voxel blend at control point " + stem.substr(15);
+  if (stem.starts_with("span ")) stem = "span at control point " + stem.substr(5);
+  if (stem.starts_with("rigid fraction ")) stem = "voxel blend at control point " + stem.substr(15);
   return unit.empty() ? stem : stem + ", " + unit;
 }
 

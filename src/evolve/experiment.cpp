@@ -428,4 +428,12 @@ std::vector<double> objectives_in_units(const ExperimentDef& e, const Evaluation
   return out;
 }
 
+nlohmann::json objectives_to_json(const ExperimentDef& e, const Evaluation& evaluation) {
+  if (!evaluation.valid) return nullptr;
+  nlohmann::json out = nlohmann::json::object();
+  const std::vector<double> values = objectives_in_units(e, evaluation);
+  for (std::size_t k = 0; k < values.size(); ++k) out[objective_info(e.objectives[k]).column] = values[k];
+  return out;
+}
+
 }  // namespace finforge

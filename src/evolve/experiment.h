@@ -146,6 +146,8 @@ std::unique_ptr<Algorithm> make_algorithm(const ExperimentDef& experiment, int r
 
 // The objectives of one valid evaluation in their own units (undoing the optimiser's signs).
 std::vector<double> objectives_in_units(const ExperimentDef& experiment, const Evaluation& evaluation);
+// The same by output column ({"mean_speed_cm_s": ..., ...}); null when the evaluation is invalid.
+nlohmann::json objectives_to_json(const ExperimentDef& experiment, const Evaluation& evaluation);
 
 // Evaluations a whole experiment performs (elites are carried, not re-evaluated; CMA-ES: without
 // restarts, which double the population, and without an early finish).

@@ -38,6 +38,7 @@ std::string objective_columns(const ExperimentDef& e) {
 // Each member's legend entry: its material, or one of five equal modulus bands over the front.
 struct ColourKeys {
   std::vector<std::string> keys;
+  std::vector<int> bands;  // modulus bands: each member's, 0 (softest) .. 4
   bool modulus_bands = false;
 };
 
@@ -54,6 +55,7 @@ ColourKeys colour_keys(const ExperimentDef& e, const std::vector<Individual>& me
   const double width = (*hi - *lo) / 5.0;
   for (std::size_t i = 0; i < moduli.size(); ++i) {
     const int band = width > 0 ? std::min(4, static_cast<int>((moduli[i] - *lo) / width)) : 0;
+    out.bands.push_back(band);
     std::ostringstream s;
     s << std::setprecision(3) << "E " << *lo + band * width << "-" << *lo + (band + 1) * width << " GPa";
     out.keys[i] = s.str();
@@ -168,13 +170,9 @@ namespace {
 
 // A front member as front.json lists it: its genes, its objectives in their units, its stiffness.
 nlohmann::json front_entry(const ExperimentDef& e, const Individual& m) {
-  nlohmann::json objectives = nlohmann::json::object();
-  const std::vector<double> values = objectives_in_units(e, m.evaluation);
-  for (std::size_t k = 0; k < values.size(); ++k)
-    objectives[objective_info(e.objectives[k]).column] = values[k];
   const FinDesign d = apply_genes(e, m.genes);
   nlohmann::json entry = {{"genes", nlohmann::json::object()},
-                          {"objectives", objectives},
+                          {"objectives", objectives_to_json(e, m.evaluation)},
                           {"fin_stiffness_n_m", fin_stiffness(d.fin)}};
   for (std::size_t g = 0; g < e.genes.size(); ++g) entry["genes"][e.genes[g].name] = m.genes[g];
   if (!d.fin.material.code.empty()) entry["material"] = d.fin.material.code;
@@ -201,56 +199,55 @@ const RefinedCandidate& candidate_of(const std::vector<RefinedCandidate>& refine
   throw std::logic_error("a refined front member that no candidate has");
 }
 
-// Markers of one front, one series per material (or modulus band); modulus bands in a sequential
-// scale (soft is dark), materials in distinct hues.
-std::vector<PlotSeries> front_series(const ExperimentDef& e, const std::vector<Individual>& front,
-                                     const ColourKeys& keys) {
+// A front's points in the figure's units: objective 1 across, objective 0 up.
+void add_points(const ExperimentDef& e, const Individual& m, PlotSeries& series) {
+  const std::vector<double> values = objectives_in_units(e, m.evaluation);
+  series.x.push_back(values[1] * objective_info(e.objectives[1]).axis_scale);
+  series.y.push_back(values[0] * objective_info(e.objectives[0]).axis_scale);
+}
+
+// Markers of one front, one series per material or modulus band: materials in distinct hues, in the
+// order met; bands softest first, each in its place on a sequential scale (soft is dark).
+std::vector<PlotSeries> front_series(const ExperimentDef& e, const std::vector<Individual>& front) {
+  const ColourKeys keys = colour_keys(e, front);
   static const std::vector<std::string> hues = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd",
                                                 "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"};
   static const std::vector<std::string> sequential = {"#3b0f70", "#3e4a89", "#26828e", "#35b779", "#b5de2b"};
-  const ObjectiveInfo &y = objective_info(e.objectives[0]), &x = objective_info(e.objectives[1]);
-  std::vector<PlotSeries> series;
-  std::vector<double> band_low;  // modulus bands: each series' lower end, to order the legend
+  std::vector<PlotSeries> series(keys.modulus_bands ? sequential.size() : 0);
+  for (std::size_t b = 0; b < series.size(); ++b) series[b].color = sequential[b];
   for (std::size_t i = 0; i < front.size(); ++i) {
-    const std::string& key = keys.keys[i];
-    auto it = std::find_if(series.begin(), series.end(), [&](const auto& s) { return s.label == key; });
+    auto it = keys.modulus_bands ? series.begin() + keys.bands[i]
+                                 : std::find_if(series.begin(), series.end(),
+                                                [&](const auto& s) { return s.label == keys.keys[i]; });
     if (it == series.end()) {
-      series.push_back({key, {}, {}, {}, "", false, 3.0, 0.9});
-      band_low.push_back(keys.modulus_bands ? std::stod(key.substr(2)) : 0.0);
+      series.push_back({"", {}, {}, {}, hues[series.size() % hues.size()]});
       it = series.end() - 1;
     }
-    const std::vector<double> values = objectives_in_units(e, front[i].evaluation);
-    it->x.push_back(values[1] * x.axis_scale);
-    it->y.push_back(values[0] * y.axis_scale);
+    it->label = keys.keys[i];
+    add_points(e, front[i], *it);
   }
-  std::vector<std::size_t> order(series.size());
-  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-  std::stable_sort(order.begin(), order.end(), [&](auto a, auto b) { return band_low[a] < band_low[b]; });
-  std::vector<PlotSeries> sorted;
-  for (std::size_t i = 0; i < order.size(); ++i) {
-    sorted.push_back(series[order[i]]);
-    sorted.back().color = keys.modulus_bands ? sequential[i % sequential.size()] : hues[i % hues.size()];
-  }
-  if (sorted.size() > 10) {  // too many keys for a legend: one series, unlabelled
+  std::erase_if(series, [](const PlotSeries& s) { return s.x.empty(); });  // bands no member is in
+  for (PlotSeries& s : series) s.line = false, s.marker_radius = 3.0, s.opacity = 0.9;
+  if (series.size() > 10) {  // too many keys for a legend: one series, unlabelled
     PlotSeries all{"front", {}, {}, {}, hues[0], false, 3.0, 0.9};
-    for (const auto& s : sorted) {
+    for (const auto& s : series) {
       all.x.insert(all.x.end(), s.x.begin(), s.x.end());
       all.y.insert(all.y.end(), s.y.begin(), s.y.end());
     }
-    sorted = {all};
+    series = {all};
   }
-  return sorted;
+  return series;
 }
 
 // front.svg: objective 0 up, objective 1 across; with refinement, the refined front in colour over
-// the coarse one in grey, so the move from one to the other shows.
+// the coarse one in grey, so the move from one to the other shows. The legend names the colours (a
+// title that also did ran off a 640 px figure once refined).
 std::string front_figure(const ExperimentDef& e, const std::vector<Individual>& coarse,
                          const std::vector<Individual>& refined, std::size_t runs, int converged) {
   const bool is_refined = e.refine.enabled();
   const std::vector<Individual>& shown = is_refined ? refined : coarse;
-  const ColourKeys keys = colour_keys(e, shown);
   PlotSpec spec;
-  spec.series = front_series(e, shown, keys);
+  spec.series = front_series(e, shown);
   std::ostringstream title;
   title << "Pareto front: " << shown.size() << " designs over " << runs << (runs == 1 ? " run" : " runs");
   if (is_refined) {
@@ -262,14 +259,10 @@ std::string front_figure(const ExperimentDef& e, const std::vector<Individual>& 
                     false,
                     2.0,
                     0.7};
-    for (const auto& s : front_series(e, coarse, colour_keys(e, coarse))) {
-      grey.x.insert(grey.x.end(), s.x.begin(), s.x.end());
-      grey.y.insert(grey.y.end(), s.y.begin(), s.y.end());
-    }
+    for (const Individual& m : coarse) add_points(e, m, grey);
     spec.series.insert(spec.series.begin(), grey);
     title << ", refined on finer chains (" << converged << " of " << refined.size() << " converged)";
   }
-  title << " (colour: " << (keys.modulus_bands ? "modulus" : "material") << ")";
   spec.title = title.str();
   spec.x_label = objective_info(e.objectives[1]).axis_label;
   spec.y_label = objective_info(e.objectives[0]).axis_label;
@@ -307,7 +300,7 @@ void ParetoLog::finish(const std::vector<LockstepRun>& runs, const std::vector<R
       fine.push_back(front_entry(e_, m));
       fine.back()["segments"] = c.segments;
       fine.back()["converged"] = c.converged;
-      fine.back()["coarse_objectives"] = front_entry(e_, c.coarse).at("objectives");
+      fine.back()["coarse_objectives"] = objectives_to_json(e_, c.coarse.evaluation);
     }
     for (nlohmann::json* j : {&file, &results}) {
       (*j)["coarse_front"] = front;

@@ -133,19 +133,6 @@ int ranking_flips(const std::vector<RefinedCandidate>& candidates) {
   return flips;
 }
 
-namespace {
-
-// NSGA-II: an evaluation's objectives in their units, by column name; null when invalid.
-nlohmann::json objectives_json(const ExperimentDef& e, const Evaluation& evaluation) {
-  if (!evaluation.valid) return nullptr;
-  nlohmann::json out = nlohmann::json::object();
-  const std::vector<double> values = objectives_in_units(e, evaluation);
-  for (std::size_t k = 0; k < values.size(); ++k) out[objective_info(e.objectives[k]).column] = values[k];
-  return out;
-}
-
-}  // namespace
-
 nlohmann::json refinement_to_json(const ExperimentDef& e, const std::vector<RefinedCandidate>& candidates) {
   const bool fronts = FinProblem(e).objective_count() > 1;
   nlohmann::json list = nlohmann::json::array();
@@ -156,7 +143,7 @@ nlohmann::json refinement_to_json(const ExperimentDef& e, const std::vector<Refi
       ladder.push_back({{"segments", rung.segments},
                         {"fitness_cm_s", rung.evaluation.valid ? nlohmann::json(rung.evaluation.fitness)
                                                                : nlohmann::json(nullptr)}});
-      if (fronts) ladder.back()["objectives"] = objectives_json(e, rung.evaluation);
+      if (fronts) ladder.back()["objectives"] = objectives_to_json(e, rung.evaluation);
     }
     left_front += c.on_refined_front ? 0 : 1;
     list.push_back(
@@ -168,8 +155,8 @@ nlohmann::json refinement_to_json(const ExperimentDef& e, const std::vector<Refi
          {"segments", c.segments},
          {"fitness_cm_s", c.refined.valid ? nlohmann::json(c.refined.fitness) : nlohmann::json(nullptr)}});
     if (fronts) {
-      list.back()["coarse_objectives"] = objectives_json(e, c.coarse.evaluation);
-      list.back()["objectives"] = objectives_json(e, c.refined);
+      list.back()["coarse_objectives"] = objectives_to_json(e, c.coarse.evaluation);
+      list.back()["objectives"] = objectives_to_json(e, c.refined);
       list.back()["on_refined_front"] = c.on_refined_front;
     }
   }
