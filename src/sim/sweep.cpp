@@ -64,7 +64,8 @@ ModulusSweep sweep_modulus(const FinDesign& base, const std::vector<double>& mod
     std::mutex counting;
     std::size_t done = 0;
     pool.parallel_for(moduli.size(), [&](std::size_t i) {
-      sweep.points[i] = {moduli[i], predict_anchored(designs[i]).speed_m_s * 100.0, 0.0, true};
+      const AnalyticPrediction prediction = predict_anchored(designs[i]);
+      sweep.points[i] = {moduli[i], prediction.speed_m_s * 100.0, 0.0, prediction.valid};
       if (progress == nullptr) return;
       const std::lock_guard<std::mutex> lock(counting);
       (*progress)(++done, moduli.size());

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <stdexcept>
+
 namespace finforge {
 namespace {
 
@@ -41,6 +44,34 @@ TEST(AnchoredModel, IntermediateStiffnessIsFastest) {
   const double stiff = predict_anchored(paper_fin(50e9)).speed_m_s;
   EXPECT_GT(mid, 1.2 * soft);
   EXPECT_GT(mid, 1.2 * stiff);
+}
+
+TEST(AnchoredModel, TheExtrapolatedThrustConvergesAtSecondOrderInTheStep) {
+  // Richardson's 2 T(dt) - T(2 dt) cancels the scheme's first-order error: halving the step quarters
+  // what is left, and the default step's thrust is within 0.3 % of a step eight times finer (the speed,
+  // where that thrust meets a drag rising as U^2, within 6e-4).
+  const FinDesign d = paper_fin(1.0e9);
+  const double stream = 0.03;
+  const double reference = anchored_mean_thrust(d, stream, 3200);
+  const double coarse = anchored_mean_thrust(d, stream, 200) - reference;
+  const double fine = anchored_mean_thrust(d, stream, 400) - reference;
+  EXPECT_GT(coarse / fine, 3.0);
+  EXPECT_LT(coarse / fine, 5.0);
+  EXPECT_LT(std::abs(anchored_mean_thrust(d, stream) - reference), 3e-3 * std::abs(reference));
+  EXPECT_THROW(anchored_mean_thrust(d, stream, 3), std::invalid_argument);
+}
+
+TEST(AnchoredModel, AThrustIsThatOfThePeriodicStateWhereverItStarted) {
+  // The root search starts each speed from the last one's state; the thrust at the balance speed must
+  // not depend on that: it equals the thrust from rest to the cycles' tolerance. A soft fin, whose
+  // start-up decays slowest, is the hard case (four fixed cycles left it 3 % off).
+  for (const double modulus : {0.2e9, 1.0e9}) {
+    const FinDesign d = paper_fin(modulus);
+    const AnalyticPrediction p = predict_anchored(d);
+    ASSERT_GT(p.speed_m_s, 0.005) << modulus;
+    const double from_rest = anchored_mean_thrust(d, p.speed_m_s);
+    EXPECT_NEAR(p.thrust_at_speed_n, from_rest, 1e-6 * std::abs(from_rest)) << modulus;
+  }
 }
 
 }  // namespace
