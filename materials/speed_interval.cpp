@@ -4,6 +4,8 @@
 #include <boost/math/distributions/normal.hpp>
 #include <boost/math/distributions/students_t.hpp>
 #include <cmath>
+#include <functional>
+#include <string>
 
 #include "sim/batch.h"
 #include "sim/calibration.h"
@@ -15,13 +17,78 @@ double steady_cm_s(const SimulationResult& r) {
   return r.valid ? r.steady_speed_m_s * 100.0 : 0.0;
 }
 
-// The variants one design needs, in order: nominal; each coefficient at -h, +h; modulus min, max (if a
-// uniform fin is bound to a material with a range); thickness at the printer's error min, max.
+// The variants one design needs, in order: nominal; each coefficient at -h, +h; each modulus source at
+// its low, high end; thickness at the printer's error min, max. The modulus sources (each an
+// independent uniform spread):
+//   - a fin of one bound material: its database range (as before bands and voxels existed);
+//   - a banded fin: each material code with a range, every band of that code moved together (one
+//     print of one grade is one draw of its modulus);
+//   - a voxel-graded fin: the soft and the rigid resin's ranges, the blend's percolation threshold and
+//     its exponent over their ranges (sim/voxel_field.h), each alone.
 struct Plan {
   std::size_t coefficients = 0;
-  bool modulus = false, thickness = false;
-  std::size_t size() const { return 1 + 2 * coefficients + (modulus ? 2 : 0) + (thickness ? 2 : 0); }
+  std::vector<std::string> modulus_sources;  // names, in the variants' order
+  bool per_source = false;                   // a banded or voxel fin: the sources are reported one by one
+  bool thickness = false;
+  std::size_t size() const { return 1 + 2 * coefficients + 2 * modulus_sources.size() + (thickness ? 2 : 0); }
 };
+
+void add_pair(std::vector<FinDesign>& out, const FinDesign& d,
+              const std::function<void(FinDesign&, bool)>& at) {
+  for (const bool high : {false, true}) {
+    FinDesign v = d;
+    at(v, high);
+    out.push_back(v);
+  }
+}
+
+// The voxel blend's four sources; a resin without a published range has none.
+void voxel_sources(const FinDesign& d, Plan& p, std::vector<FinDesign>& out) {
+  const VoxelField& f = d.fin.voxel_field;
+  for (const bool rigid : {false, true}) {
+    const FinMaterial& resin = rigid ? f.rigid : f.soft;
+    if (!resin.has_modulus_range() || !(resin.modulus_max_pa > resin.modulus_min_pa)) continue;
+    p.modulus_sources.push_back(resin.code);
+    add_pair(out, d, [rigid](FinDesign& v, bool high) {
+      FinMaterial& r = rigid ? v.fin.voxel_field.rigid : v.fin.voxel_field.soft;
+      r.youngs_modulus_pa = high ? r.modulus_max_pa : r.modulus_min_pa;
+    });
+  }
+  p.modulus_sources.push_back("blend percolation threshold");
+  add_pair(out, d, [](FinDesign& v, bool high) {
+    BlendLaw& law = v.fin.voxel_field.law;
+    law.percolation_threshold = high ? law.percolation_max : law.percolation_min;
+  });
+  p.modulus_sources.push_back("blend exponent");
+  add_pair(out, d, [](FinDesign& v, bool high) {
+    BlendLaw& law = v.fin.voxel_field.law;
+    law.exponent = high ? law.exponent_max : law.exponent_min;
+  });
+}
+
+// A banded fin's codes with a range, each once, in the order of the bands.
+void band_sources(const FinDesign& d, Plan& p, std::vector<FinDesign>& out) {
+  for (const FinBand& b : d.fin.bands) {
+    const FinMaterial& m = b.material;
+    if (m.code.empty() || !(m.modulus_max_pa > m.modulus_min_pa)) continue;
+    if (std::find(p.modulus_sources.begin(), p.modulus_sources.end(), m.code) != p.modulus_sources.end())
+      continue;
+    p.modulus_sources.push_back(m.code);
+    add_pair(out, d, [&m](FinDesign& v, bool high) {
+      for (FinBand& vb : v.fin.bands)
+        if (vb.material.code == m.code)
+          vb.material.youngs_modulus_pa = high ? m.modulus_max_pa : m.modulus_min_pa;
+    });
+  }
+}
+
+// Whether the fin is printed from the database's materials (so the printer's thickness error applies).
+bool printed(const MaterialDatabase& db, const FinDesign& d) {
+  if (!d.fin.voxel_field.empty()) return true;  // its resins are the database's (validated on reading)
+  for (const FinBand& b : d.fin.bands)
+    if (!b.material.code.empty() && db.find(b.material.code) != nullptr) return true;
+  return !d.fin.material.code.empty() && db.find(d.fin.material.code) != nullptr;
+}
 
 Plan variants(const MaterialDatabase& db, const FinDesign& d, std::vector<FinDesign>& out) {
   Plan p;
@@ -35,16 +102,20 @@ Plan variants(const MaterialDatabase& db, const FinDesign& d, std::vector<FinDes
         out.push_back(v);
       }
   }
-  const Material* m = d.fin.material.code.empty() ? nullptr : db.find(d.fin.material.code);
-  if (m != nullptr && m->modulus_pa && d.fin.bands.empty() && m->modulus_pa->max > m->modulus_pa->min) {
-    p.modulus = true;
-    for (const double e : {m->modulus_pa->min, m->modulus_pa->max}) {
-      FinDesign v = d;
-      v.fin.material.youngs_modulus_pa = e;
-      out.push_back(v);
-    }
+  if (!d.fin.voxel_field.empty()) {
+    p.per_source = true;
+    voxel_sources(d, p, out);
+  } else if (!d.fin.bands.empty()) {
+    p.per_source = true;
+    band_sources(d, p, out);
+  } else if (const Material* m = d.fin.material.code.empty() ? nullptr : db.find(d.fin.material.code);
+             m != nullptr && m->modulus_pa && m->modulus_pa->max > m->modulus_pa->min) {
+    p.modulus_sources.push_back(d.fin.material.code);
+    add_pair(out, d, [m](FinDesign& v, bool high) {
+      v.fin.material.youngs_modulus_pa = high ? m->modulus_pa->max : m->modulus_pa->min;
+    });
   }
-  if (m != nullptr) {
+  if (printed(db, d)) {
     p.thickness = true;
     for (const double err : {db.printer().thickness_error_min_m, db.printer().thickness_error_max_m}) {
       FinDesign v = d;
@@ -65,6 +136,7 @@ double uniform_sd(double a, double nominal, double b) {
 SpeedInterval reduce(const FinDesign& d, const Plan& p, std::span<const SimulationResult> r) {
   SpeedInterval s;
   s.simulations = static_cast<int>(p.size());
+  s.per_source = p.per_source;
   for (const auto& x : r) s.valid = s.valid && x.valid;
   s.nominal_cm_s = steady_cm_s(r[0]);
   std::size_t k = 1;
@@ -80,10 +152,15 @@ SpeedInterval reduce(const FinDesign& d, const Plan& p, std::span<const Simulati
     s.model_gap_sd_cm_s = c.model_gap_fraction * std::abs(s.nominal_cm_s);
     s.quantile = two_sided_95_quantile(c.residual_dof);
   }
-  if (p.modulus) {
-    s.modulus_sd_cm_s = uniform_sd(steady_cm_s(r[k]), s.nominal_cm_s, steady_cm_s(r[k + 1]));
+  double modulus_var = 0.0;
+  for (const std::string& name : p.modulus_sources) {
+    const double sd = uniform_sd(steady_cm_s(r[k]), s.nominal_cm_s, steady_cm_s(r[k + 1]));
+    if (p.per_source) s.modulus_sources_sd_cm_s.emplace_back(name, sd);
+    modulus_var += sd * sd;
+    s.modulus_sd_cm_s = sd;  // one source: its sd exactly
     k += 2;
   }
+  if (p.modulus_sources.size() > 1) s.modulus_sd_cm_s = std::sqrt(modulus_var);
   if (p.thickness) s.thickness_sd_cm_s = uniform_sd(steady_cm_s(r[k]), s.nominal_cm_s, steady_cm_s(r[k + 1]));
   s.sd_cm_s =
       std::sqrt(s.coefficients_sd_cm_s * s.coefficients_sd_cm_s + s.modulus_sd_cm_s * s.modulus_sd_cm_s +
@@ -102,7 +179,9 @@ SpeedInterval reduce(const FinDesign& d, const Plan& p, std::span<const Simulati
 
 }  // namespace
 
-nlohmann::json speed_interval_to_json(const SpeedInterval& s) {
+namespace {
+
+nlohmann::json speed_interval_fields(const SpeedInterval& s) {
   return {{"nominal", s.nominal_cm_s},
           {"low", s.low_cm_s},
           {"high", s.high_cm_s},
@@ -114,6 +193,17 @@ nlohmann::json speed_interval_to_json(const SpeedInterval& s) {
           {"quantile", s.quantile},
           {"valid", s.valid},
           {"simulations", s.simulations}};
+}
+
+}  // namespace
+
+nlohmann::json speed_interval_to_json(const SpeedInterval& s) {
+  nlohmann::json j = speed_interval_fields(s);
+  if (s.per_source) {
+    j["sd_modulus_sources"] = nlohmann::json::object();
+    for (const auto& [name, sd] : s.modulus_sources_sd_cm_s) j["sd_modulus_sources"][name] = sd;
+  }
+  return j;
 }
 
 double two_sided_95_quantile(int dof) {

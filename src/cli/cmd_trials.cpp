@@ -76,9 +76,15 @@ int run_plan(const TrialsArgs& a) {
     range << std::fixed << std::setprecision(2) << f.predicted_cm_s << " (" << f.predicted_min_cm_s << " .. "
           << f.predicted_max_cm_s << ")";
     if (codes) std::cout << std::setw(5) << f.code;
-    std::cout << std::setw(24) << f.id << std::setw(14) << f.design.fin.material.code << std::setw(25)
-              << range.str() << std::setw(12) << std::setprecision(3) << f.expected_time_s
-              << std::setprecision(3) << f.tank_needed_m << '\n';
+    // A graded or voxel blade has no one code: the key's part line names its materials.
+    const FinDef& fin = f.design.fin;
+    const std::string material = !fin.material.code.empty() ? fin.material.code
+                                 : !fin.voxel_field.empty() ? "voxel blend"
+                                 : !fin.bands.empty()       ? std::to_string(fin.bands.size()) + " bands"
+                                                            : "";
+    std::cout << std::setw(24) << f.id << std::setw(14) << material << std::setw(25) << range.str()
+              << std::setw(12) << std::setprecision(3) << f.expected_time_s << std::setprecision(3)
+              << f.tank_needed_m << '\n';
   }
   std::cout << plan.trials.size() << " trials in " << def.replicates << " randomised blocks; wrote " << a.out
             << (def.blind ? "/{plan.json,plan.csv,sheet.html,key.html} (blind: the sheet shows codes only)\n"

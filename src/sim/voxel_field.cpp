@@ -48,6 +48,7 @@ FinMaterial blend_material(const VoxelField& f, double phi) {
           m.modulus_min_pa = std::min(m.modulus_min_pa, e);
           m.modulus_max_pa = std::max(m.modulus_max_pa, e);
         }
+  if (law.range_end != 0) m.youngs_modulus_pa = law.range_end < 0 ? m.modulus_min_pa : m.modulus_max_pa;
   // By volume: exact for the density, an estimate for the Poisson ratio and the loss factor.
   const auto mix = [phi](double soft, double rigid) { return (1.0 - phi) * soft + phi * rigid; };
   m.density_kg_m3 = mix(f.soft.density_kg_m3, f.rigid.density_kg_m3);

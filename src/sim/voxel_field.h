@@ -27,6 +27,9 @@ struct BlendLaw {
   double percolation_min = 0.2, percolation_max = 0.45;  // the range the uncertainty spans
   double exponent = 2.0;                                 // t; elastic percolation exponents are 2 .. 3.5
   double exponent_min = 1.7, exponent_max = 3.0;
+  // -1: every blend at the low end of its range, +1: at the high end, 0: nominal. A planning variant
+  // (a trial plan's slowest and fastest print), never read from a file.
+  int range_end = 0;
 };
 
 struct VoxelField {

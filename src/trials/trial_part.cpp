@@ -39,6 +39,7 @@ FinDesign varied(const FinDesign& design, int side, double error_m) {
   };
   move(d.fin.material);
   for (FinBand& b : d.fin.bands) move(b.material);
+  d.fin.voxel_field.law.range_end = side;  // a voxel blend: every chord position at its range's end
   d.fin.thickness_m = std::max(1e-5, d.fin.thickness_m + error_m);
   if (d.fin.tip_thickness_m > 0) d.fin.tip_thickness_m = std::max(1e-5, d.fin.tip_thickness_m + error_m);
   return d;
@@ -54,7 +55,15 @@ PartDescription describe_part(const MaterialDatabase& db, const FinDesign& desig
     p.bands.push_back(band_of(db, b.material, from, b.end_fraction));
     from = b.end_fraction;
   }
-  if (p.bands.empty()) p.bands.push_back(band_of(db, f.material, 0.0, 1.0));
+  if (!f.voxel_field.empty()) {
+    const VoxelField& v = f.voxel_field;
+    p.voxels = v.soft.code + " + " + v.rigid.code + " voxels, rigid fraction";
+    for (std::size_t i = 0; i < v.points.size(); ++i)
+      p.voxels += (i ? ", " : " ") + num(v.points[i].rigid_fraction) + " at " +
+                  num(100 * v.points[i].chord_fraction) + " %";
+  } else if (p.bands.empty()) {
+    p.bands.push_back(band_of(db, f.material, 0.0, 1.0));
+  }
   p.length_m = f.length_m;
   p.root_span_m = span_at(f, 0.0);
   p.tip_span_m = span_at(f, 1.0);
@@ -64,6 +73,8 @@ PartDescription describe_part(const MaterialDatabase& db, const FinDesign& desig
   p.tip_thickness_m = thickness_at(f, 1.0);
   // The resins as this printer fills each slot (a loaded one where the slot allows it).
   std::set<std::string> resins;
+  for (const FinMaterial* r : {&f.voxel_field.soft, &f.voxel_field.rigid})
+    if (!f.voxel_field.empty() && !r->code.empty()) resins.insert(r->code);
   for (const PartBand& b : p.bands)
     if (const Material* m = b.code.empty() ? nullptr : db.find(b.code))
       for (const std::string& r : db.resins_for(*m)) resins.insert(r);
@@ -71,8 +82,17 @@ PartDescription describe_part(const MaterialDatabase& db, const FinDesign& desig
   return p;
 }
 
+bool printed_from_database(const FinDesign& design) {
+  const FinDef& f = design.fin;
+  if (!f.material.code.empty() || !f.voxel_field.empty()) return true;
+  for (const FinBand& b : f.bands)
+    if (!b.material.code.empty()) return true;
+  return false;
+}
+
 std::string part_text(const PartDescription& p) {
   std::ostringstream o;
+  o << p.voxels;
   for (std::size_t i = 0; i < p.bands.size(); ++i) {
     const PartBand& b = p.bands[i];
     o << (i ? ", " : "") << (b.code.empty() ? std::string("free material") : b.code);

@@ -23,9 +23,14 @@ struct PartDescription {
   double length_m = 0.0, root_span_m = 0.0, tip_span_m = 0.0, widest_span_m = 0.0;
   double root_thickness_m = 0.0, tip_thickness_m = 0.0;
   std::vector<std::string> resins;  // every resin the blade needs loaded
+  // A voxel-graded blade (no bands): "FLX2040 + RGD835 voxels, rigid fraction 0.9 at 0 %, 0.3 at 100 %".
+  std::string voxels;
 };
 
 PartDescription describe_part(const MaterialDatabase& db, const FinDesign& design);
+// Whether the part is printed from the database's materials: a bound fin, a band with a code, or a voxel
+// blend of two resins. A plan gives such a fin a speed range.
+bool printed_from_database(const FinDesign& design);
 
 // One line for the key and stdout: "FLX9895-DM 0-40 %, RGD835 40-100 %; 10 x 3.0 -> 4.5 cm; 2 -> 1 mm".
 std::string part_text(const PartDescription& part);
@@ -33,8 +38,8 @@ std::string part_text(const PartDescription& part);
 std::string gait_text(const GaitDef& gait);
 
 // The steady speed of `design` at nominal values, and its least and greatest over each band's (or the
-// fin's) modulus range, every band at the same end of its range, times the printer's thickness error at
-// root and tip: nine simulations.
+// fin's, or a voxel blend's at every chord position) modulus range, every band at the same end of its
+// range, times the printer's thickness error at root and tip: nine simulations.
 struct PartSpeedRange {
   double nominal_cm_s = 0.0, min_cm_s = 0.0, max_cm_s = 0.0;
   bool all_valid = true;

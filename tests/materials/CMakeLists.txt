@@ -1,1 +1,1 @@
-finforge_test(materials_tests SOURCES materials_test.cpp fin_material_test.cpp printer_state_test.cpp LIBS finforge_evolve finforge_materials)
+finforge_test(materials_tests SOURCES materials_test.cpp fin_material_test.cpp printer_state_test.cpp speed_interval_test.cpp LIBS finforge_evolve finforge_materials)

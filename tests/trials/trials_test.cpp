@@ -13,6 +13,7 @@
 #include "core/svg_plot.h"
 #include "optim/optimizer.h"
 #include "sim/design_io.h"
+#include "sim/simulation.h"
 #include "support/test_files.h"
 #include "trials/next_fins.h"
 #include "trials/trial_analysis.h"
@@ -223,6 +224,39 @@ TEST(TrialPlan, TheKeyDescribesAGradedPartAndItsIntervalCarriesTheBandsRanges) {
   EXPECT_NE(sheet.find("2 servo settings in this plan"), std::string::npos);
   EXPECT_NE(sheet.find("<b>set servo</b> 1.5 Hz +-15 deg"), std::string::npos);
   EXPECT_EQ(sheet.find("FLX9895-DM"), std::string::npos);
+}
+
+TEST(TrialPlan, ABandedFinWithoutAFinCodeAndAVoxelFinGetARangeAndTheirPart) {
+  // Only the bands name materials (as examples/shaped_graded_fin.json): still a printed part, with the
+  // bands' ranges; a voxel blade names its two resins and fractions, and its range spans the blend's.
+  const auto dir = scratch_dir("unbound_parts");
+  FinDesign banded = read_design_file(graded_fin(dir), &default_material_database());
+  banded.fin.material = FinMaterial{};
+  const std::string banded_file = (dir / "banded.json").string();
+  write_design_file(banded_file, banded);
+  TrialPlanDef def;
+  def.replicates = 2;
+  const TrialPlan a = make_trial_plan({banded_file}, def, default_material_database());
+  EXPECT_GT(a.fins[0].predicted_max_cm_s - a.fins[0].predicted_min_cm_s, 0.03 * a.fins[0].predicted_cm_s);
+  for (const std::string& w : a.warnings) EXPECT_EQ(w.find("names no material"), std::string::npos) << w;
+
+  const MaterialDatabase j850 =
+      read_material_database("", FINFORGE_SOURCE_DIR "/materials/j850_printer.json");
+  FinDesign voxel = read_design_file(FINFORGE_SOURCE_DIR "/examples/voxel_graded_fin.json", &j850);
+  voxel.simulation.duration_s = 6.0;
+  const std::string voxel_file = (dir / "voxel.json").string();
+  write_design_file(voxel_file, voxel);
+  const TrialPlan v = make_trial_plan({voxel_file}, def, j850);
+  const PlannedFin& f = v.fins[0];
+  EXPECT_EQ(
+      f.part,
+      "FLX2040 + RGD835 voxels, rigid fraction 0.9 at 0 %, 0.6 at 50 %, 0.3 at 100 %; 8 x 2.5 cm; 0.6 mm");
+  EXPECT_EQ(f.resins, (std::vector<std::string>{"FLX2040", "RGD835"}));
+  // The blend at the ends of its range everywhere: wider than the thickness error alone gives.
+  FinDesign thick = voxel;
+  thick.fin.thickness_m += j850.printer().thickness_error_max_m;
+  const double thickness_only = simulate(make_model(thick)).steady_speed_m_s * 100.0 - f.predicted_cm_s;
+  EXPECT_GT(f.predicted_max_cm_s - f.predicted_min_cm_s, 2.0 * std::abs(thickness_only));
 }
 
 TEST(TrialPlan, ATankTooShortForAFinIsRefusedNamingItAndALongerOnePasses) {
