@@ -1,10 +1,11 @@
 #!/usr/bin/env python3
-"""Writes the SYNTHETIC second day of the six-fin example (examples/trials/paper_six_fins/plan/):
-measured_day2.csv (the same plan swum again: 4 % faster in warmer water, 3 % trial scatter, the water
-temperature and battery voltage per trial) and two of its trials as tracked videos (tracks/, Tracker's
-layout in cm: the fish released at rest, speeding up over ~4 s, its body wobbling sideways at the
-tail-beat, 0.5 mm of tracking noise, 30 fps). Seeded: the files are the same on every run. No lab's
-data: no per-trial data of the paper's robot were published."""
+"""Writes the SYNTHETIC trials of the six-fin example (examples/trials/paper_six_fins/plan/), from the
+plan's own predictions: measured.csv (day 1: each fin the plan's predicted speed x 1.3 times a fin offset
+of sd 6 %, 4 % trial scatter), measured_day2.csv (the same plan swum again: 4 % faster in warmer water,
+3 % trial scatter, the water temperature and battery voltage per trial) and two of day 2's trials as
+tracked videos (tracks/, Tracker's layout in cm: the fish released at rest, speeding up over ~4 s, its
+body wobbling sideways at the tail-beat, 0.5 mm of tracking noise, 30 fps). Seeded: the files are the
+same on every run. No lab's data: no per-trial data of the paper's robot were published."""
 import csv
 import math
 import random
@@ -13,6 +14,21 @@ from pathlib import Path
 
 here = Path(sys.argv[1] if len(sys.argv) > 1 else "examples/trials/paper_six_fins/plan")
 random.seed(20261218)
+with open(here / "plan.csv") as f:
+    reader = csv.DictReader(f)
+    plan_columns = reader.fieldnames
+    plan_rows = list(reader)
+offset = {fin: 1.3 * (1 + random.gauss(0, 0.06)) for fin in sorted({r["fin"] for r in plan_rows})}
+with open(here / "measured.csv", "w", newline="") as f:
+    w = csv.DictWriter(f, fieldnames=plan_columns, lineterminator="\n")
+    w.writeheader()
+    for row in plan_rows:
+        row = dict(row)
+        speed = float(row["predicted_speed_cm_s"]) / 100 * offset[row["fin"]] * (1 + random.gauss(0, 0.04))
+        row["measured_time_s"] = f"{float(row['distance_m']) / speed:.2f}"
+        row["measured_distance_m"] = row["distance_m"]
+        row["notes"] = "synthetic"
+        w.writerow(row)
 day1 = {}
 with open(here / "measured.csv") as f:
     for row in csv.DictReader(f):

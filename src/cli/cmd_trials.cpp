@@ -166,6 +166,7 @@ int run_next(const TrialsArgs& a) {
   if (!a.quiet) o.progress = &progress;
   const NextChoice choice = choose_next_fins(db, calibrated, candidates, o);
   TrialPlanDef def;
+  def.settle_s = o.settle_s;
   def.replicates = o.replicates;
   def.seed = plan_seed;
   def.assumed_sd_m_s = o.trial_sd_cm_s / 100.0;
@@ -277,10 +278,9 @@ int run_lab(const TrialsArgs& a) {
       }
     }
   for (const auto& [arm, errors] : final_error) {
-    std::vector<double> e = errors;
-    std::sort(e.begin(), e.end());
-    std::cout << arm << ": final predicted-best error median " << std::setprecision(3)
-              << 100 * e[e.size() / 2] << " %, max " << 100 * e.back()
+    // The median of an even count is the mean of the middle two (it was the upper one).
+    std::cout << arm << ": final predicted-best error median " << std::setprecision(3) << 100 * median(errors)
+              << " %, max " << 100 * *std::max_element(errors.begin(), errors.end())
               << " %; its interval covered the truth in " << best_cover[arm].first << "/"
               << best_cover[arm].second << " labs; all candidates' 95 % intervals covered "
               << coverage[arm].first << "/" << coverage[arm].second << " ("

@@ -109,8 +109,10 @@ NextChoice choose_next_fins(const MaterialDatabase& db, const FinDesign& calibra
     throw InputError("calibration: missing (expected a design written by trials analyze)");
   NextChoice choice;
   ThreadPool pool(resolve_thread_count(o.threads));
+  TrialPlanDef tank;
+  tank.settle_s = o.settle_s;
   std::vector<FinDesign> designs;
-  for (const auto& c : candidates) designs.push_back(c.design);
+  for (auto& c : candidates) designs.push_back(c.design = timed_as_in_the_tank(c.design, tank));
   const std::vector<SpeedInterval> intervals =
       predict_speed_intervals(db, designs, pool, o.interrupt, o.progress);
   for (std::size_t i = 0; i < candidates.size(); ++i) candidates[i].interval = intervals[i];

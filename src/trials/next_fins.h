@@ -34,6 +34,9 @@ struct NextOptions {
   bool random = false;
   std::uint64_t seed = 1;  // random picks only
   int threads = 0;
+  // The tank's settle, s: every candidate is predicted over the stopwatch's window (trial_plan.h:
+  // timed_as_in_the_tank), as the plan written for the picks will be.
+  double settle_s = TrialPlanDef{}.settle_s;
   const std::function<void()>* interrupt = nullptr;  // every simulation's (Python's Ctrl-C); not owned
   const BatchProgress* progress = nullptr;           // after each of the candidates' simulations; not owned
 };

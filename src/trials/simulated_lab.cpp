@@ -86,9 +86,11 @@ struct Lab {
   }
 };
 
+// A paper fin as a plan simulates it: timed as the tank times it (the calibrated design and every
+// candidate after it inherit the window, and so does the truth that swims their prints).
 FinDesign paper_fin(const MaterialDatabase& db, const std::string& code) {
   FinDesign d;
-  return with_material(d, db.at(code));
+  return timed_as_in_the_tank(with_material(d, db.at(code)), TrialPlanDef{});
 }
 
 }  // namespace

@@ -108,11 +108,21 @@ void validate(const TrialPlanDef& d) {
                      " is out of range (expected 1 .. 100)");
   if (!(d.distance_m > 0))
     throw InputError("--distance: " + num(d.distance_m) + " m is not positive (expected > 0)");
-  if (!(d.settle_s >= 0)) throw InputError("--settle: " + num(d.settle_s) + " s is negative (expected >= 0)");
+  if (!(d.settle_s >= 0) || d.settle_s > 600)
+    throw InputError("--settle: " + num(d.settle_s) + " s is out of range (expected 0 .. 600 s)");
   if (!(d.tank_length_m >= 0) || !std::isfinite(d.tank_length_m))
     throw InputError("--tank-length: " + num(d.tank_length_m) + " m is not a length (expected > 0)");
   if (!(d.assumed_sd_m_s > 0))
     throw InputError("--sd: " + num(d.assumed_sd_m_s * 100) + " cm/s is not positive");
+}
+
+FinDesign timed_as_in_the_tank(FinDesign d, const TrialPlanDef& def) {
+  const double f = d.gait.frequency_hz;
+  const long settle_cycles = static_cast<long>(std::ceil(def.settle_s * f - 1e-9));
+  const int timed_cycles = std::max(1, static_cast<int>(std::lround(kTimedWindowS * f)));
+  d.simulation.duration_s = static_cast<double>(settle_cycles + timed_cycles) / f;
+  d.simulation.steady_cycles = timed_cycles;
+  return d;
 }
 
 std::vector<std::vector<int>> block_orders(int fins, int replicates, std::uint64_t seed) {
@@ -138,7 +148,7 @@ TrialPlan make_trial_plan(const std::vector<std::string>& files, const TrialPlan
   for (const std::string& f : files) {
     PlannedFin fin;
     fin.design_file = f;
-    fin.design = read_design_file(f, &db);
+    fin.design = timed_as_in_the_tank(read_design_file(f, &db), def);
     std::string id = std::filesystem::path(f).stem().string();
     // The fin's name goes into the sheet, the key, the figures and file names: a plain name only.
     check_plain_name(id, "designs: " + clip_for_message(f) + ": the fin's name");
@@ -204,7 +214,7 @@ nlohmann::json plan_to_json(const TrialPlan& p) {
   j["assumed_sd_cm_s"] = p.def.assumed_sd_m_s * 100.0;
   if (p.def.tank_length_m > 0) j["tank_length_m"] = p.def.tank_length_m;
   if (!p.def.tab.empty()) j["tab"] = p.def.tab;
-  j["predicted_speed"] = "steady speed over the simulation's last tail-beat cycles, cm/s";
+  j["predicted_speed"] = "mean speed over whole tail-beat cycles from the settle on (the timed window), cm/s";
   j["fins"] = nlohmann::json::array();
   if (p.def.blind) j["blind"] = true;  // absent: the open plans of before, unchanged
   for (const auto& f : p.fins) {
@@ -400,9 +410,9 @@ std::string plan_to_html(const TrialPlan& p) {
   o << "<p>" << p.def.replicates
     << " blocks; every block swims every fin once in the order below (randomised, seed " << p.def.seed
     << "). Let the fish swim " << num(p.def.settle_s) << " s before timing, then time "
-    << num(p.def.distance_m)
-    << " m. Predicted speeds are the simulator's steady speeds (range over every band's modulus range and "
-       "the printer's thickness error).</p>\n";
+    << num(p.def.distance_m) << " m. Predicted speeds are the simulator's mean speeds over the first "
+    << num(kTimedWindowS)
+    << " s of timing (range over every band's modulus range and the printer's thickness error).</p>\n";
   for (const auto& w : p.warnings) o << "<p><b>Note:</b> " << xml_escape(w) << "</p>\n";
   o << "<table><thead><tr><th>trial</th><th>block</th><th>fin</th><th>part</th>"
        "<th>servo</th><th>predicted cm/s</th><th>expected s</th><th>measured time s</th>"

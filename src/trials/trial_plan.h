@@ -18,7 +18,7 @@ struct TrialPlanDef {
   int replicates = 5;       // blocks; every block swims every fin once (paper: 5 trials a fin), 1 .. 100
   std::uint64_t seed = 1;   // shuffles the order within each block
   double distance_m = 1.0;  // timed distance in the tank, m; > 0
-  double settle_s = 20.0;   // swimming before the timing starts, s; >= 0 (the paper: "steady speed")
+  double settle_s = 20.0;   // swimming before the timing starts, s; 0 .. 600 (the paper: "steady speed")
   double assumed_sd_m_s = 0.003;  // trial-to-trial spread for the power check, m/s; > 0 (an assumption)
   int threads = 0;
   // Blind (the default): the operator's sheet (sheet.html, plan.csv) names fins by code (A, B, ...) and
@@ -40,7 +40,7 @@ struct PlannedFin {
   std::string design_file;
   FinDesign design;
   std::string material_name;        // "" if the design names no material
-  double predicted_cm_s = 0.0;      // steady speed at the nominal modulus
+  double predicted_cm_s = 0.0;      // over the timed window (timed_as_in_the_tank), nominal modulus
   double predicted_min_cm_s = 0.0;  // over every band's modulus range and the printer's thickness error
   double predicted_max_cm_s = 0.0;
   std::string part;  // the part on the table: bands, planform, thicknesses (trial_part.h: part_text)
@@ -75,6 +75,15 @@ std::vector<std::string> blind_codes(std::size_t fins, std::uint64_t seed);
 
 // An InputError naming the flag for a setting out of its range (replicates 1 .. 100, distance > 0, ...).
 void validate(const TrialPlanDef& def);
+
+// The stopwatch's window, for the simulator. The tank times a fin from `settle_s` on (20 s by default),
+// so a plan predicts the mean speed over whole tail-beat cycles from the first cycle boundary after the
+// settle, for kTimedWindowS: duration_s and steady_cycles are set to that, whatever the design file
+// said (a soft fin is still speeding up at 10 s: FLX980 0.61 cm/s there, 0.82 over this window and 0.83
+// by a minute). Past 10 s of timing a settled fin's mean moves by less than 1 %; a whole timed distance
+// (often 60-160 s) would cost 5-15 times as much to simulate.
+inline constexpr double kTimedWindowS = 10.0;
+FinDesign timed_as_in_the_tank(FinDesign design, const TrialPlanDef& def);
 
 // Simulates every design (steady speed, nominal and over its material's range) and lays out the trials.
 TrialPlan make_trial_plan(const std::vector<std::string>& design_files, const TrialPlanDef& def,

@@ -91,10 +91,12 @@ std::string key_sheet_html(const TrialPlan& p) {
   o << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>finforge trial key</title>\n"
     << kStyle << "</head><body>\n<h1>Trial key: not for the person timing</h1>\n";
   o << "<p>Label each printed fin with its code before the session. The part is what is printed: each "
-       "band's material and chord range (root 0 %, trailing edge 100 %), length x root -> tip span, root -> "
-       "tip thickness. Predicted speeds are the simulator's steady speeds; the range is over every band's "
-       "modulus range and the printer's thickness error, and the 95 % interval (calibrated designs) adds "
-       "the calibration's uncertainty.";
+       "band's material and chord range (root 0 %, trailing edge 100 %; a voxel blade: its resins and the "
+       "rigid fraction along the chord), length x root -> tip span, root -> tip thickness. Predicted "
+       "speeds are the simulator's mean speeds over the first "
+    << num(kTimedWindowS) << " s of timing after the " << num(p.def.settle_s)
+    << " s settle; the range is over every band's modulus range and the printer's thickness error, and "
+       "the 95 % interval (calibrated designs) adds the calibration's uncertainty.";
   if (!p.def.tab.empty()) o << " Every fin has the tab " << xml_escape(p.def.tab) << ".";
   o << "</p>\n<table><thead><tr><th>code</th><th>fin</th><th>part</th><th>resins</th><th>servo</th>"
        "<th>predicted cm/s (range)</th><th>95 % interval cm/s</th><th>expected s</th><th>tank m</th></tr>"

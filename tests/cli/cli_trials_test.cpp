@@ -49,7 +49,7 @@ TEST(CliTrials, TwoDaysAreAnalysedTogetherWithTheSessionAsAFactor) {
   const auto r = run_finforge("trials analyze " + plan + kSixFins + "plan/measured.csv " + plan + kSixFins +
                               "plan/measured_day2.csv --no-calibration --out " + dir.string());
   ASSERT_EQ(r.status, 0) << r.err;
-  EXPECT_NE(r.out.find("3_flx9885dm             10  3.61"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("3_flx9885dm             10  3.47"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("session: F(1, 45)"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("pairwise (Holm): 15 of 15 pairs differ"), std::string::npos) << r.out;
   // Day 2 alone has the water temperature and battery columns (and two tracked trials): fitted there.
@@ -66,7 +66,7 @@ TEST(CliTrials, ImportTrackMeasuresTheExampleTrack) {
   const auto r = run_finforge("trials import-track " + kSixFins +
                               "plan/tracks/trial01.csv --length-unit cm --settle 20s");
   ASSERT_EQ(r.status, 0) << r.err;
-  EXPECT_NE(r.out.find("(Tracker, 1510 tracked points): 3.529 +- "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("(Tracker, 1489 tracked points): 3.618 +- "), std::string::npos) << r.out;
 }
 
 struct BadTrials {

@@ -11,6 +11,7 @@
 #include "core/error.h"
 #include "core/json_reader.h"
 #include "core/svg_plot.h"
+#include "materials/material_match.h"
 #include "optim/optimizer.h"
 #include "sim/design_io.h"
 #include "sim/simulation.h"
@@ -253,10 +254,41 @@ TEST(TrialPlan, ABandedFinWithoutAFinCodeAndAVoxelFinGetARangeAndTheirPart) {
       "FLX2040 + RGD835 voxels, rigid fraction 0.9 at 0 %, 0.6 at 50 %, 0.3 at 100 %; 8 x 2.5 cm; 0.6 mm");
   EXPECT_EQ(f.resins, (std::vector<std::string>{"FLX2040", "RGD835"}));
   // The blend at the ends of its range everywhere: wider than the thickness error alone gives.
-  FinDesign thick = voxel;
+  FinDesign thick = timed_as_in_the_tank(voxel, def);  // as the plan simulates it
   thick.fin.thickness_m += j850.printer().thickness_error_max_m;
   const double thickness_only = simulate(make_model(thick)).steady_speed_m_s * 100.0 - f.predicted_cm_s;
   EXPECT_GT(f.predicted_max_cm_s - f.predicted_min_cm_s, 2.0 * std::abs(thickness_only));
+}
+
+TEST(TrialPlan, AFinIsPredictedOverTheStopwatchsWindowAfterTheSettle) {
+  // The tank times from the settle on; a soft fin is still speeding up at 10 s, so the plan simulates
+  // to the first cycle boundary after the settle and 10 s more, and predicts the mean over those cycles.
+  FinDesign soft = with_material(FinDesign{}, default_material_database().at("FLX980"));
+  TrialPlanDef def;  // settle 20 s
+  const FinDesign timed = timed_as_in_the_tank(soft, def);
+  EXPECT_EQ(timed.simulation.steady_cycles, 9);  // 10 s at 0.9 Hz
+  EXPECT_NEAR(timed.simulation.duration_s, 30.0, 1e-12);
+  def.settle_s = 20.5;  // not on a cycle boundary: the window starts at the next one
+  const FinDesign later = timed_as_in_the_tank(soft, def);
+  EXPECT_NEAR(later.simulation.duration_s - 9 / 0.9, 19 / 0.9, 1e-12);
+  EXPECT_GE(later.simulation.duration_s - 9 / 0.9, 20.5);
+  const double at_10_s = simulate(make_model(soft)).steady_speed_m_s;
+  const double over_window = simulate(make_model(timed)).steady_speed_m_s;
+  FinDesign minute = timed;
+  minute.simulation.duration_s = 60.0;
+  const double settled = simulate(make_model(minute)).steady_speed_m_s;
+  EXPECT_GT(over_window, 1.2 * at_10_s);               // the 10 s figure was a fin still speeding up
+  EXPECT_NEAR(over_window, settled, 0.015 * settled);  // the window's mean is the settled speed
+  // The plan predicts exactly that, and its designs carry the window for the analysis.
+  const auto dir = scratch_dir("timed_plan");
+  const std::string file = (dir / "soft.json").string();
+  write_design_file(file, soft);
+  const TrialPlan plan = make_trial_plan({file}, TrialPlanDef{}, default_material_database());
+  EXPECT_DOUBLE_EQ(plan.fins[0].predicted_cm_s, over_window * 100.0);
+  EXPECT_EQ(plan.fins[0].design.simulation.steady_cycles, 9);
+  TrialPlanDef long_settle;
+  long_settle.settle_s = 601;
+  EXPECT_THROW(validate(long_settle), InputError);
 }
 
 TEST(TrialPlan, ATankTooShortForAFinIsRefusedNamingItAndALongerOnePasses) {
