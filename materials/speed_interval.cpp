@@ -28,7 +28,6 @@ double steady_cm_s(const SimulationResult& r) {
 struct Plan {
   std::size_t coefficients = 0;
   std::vector<std::string> modulus_sources;  // names, in the variants' order
-  bool per_source = false;                   // a banded or voxel fin: the sources are reported one by one
   bool thickness = false;
   std::size_t size() const { return 1 + 2 * coefficients + 2 * modulus_sources.size() + (thickness ? 2 : 0); }
 };
@@ -82,14 +81,6 @@ void band_sources(const FinDesign& d, Plan& p, std::vector<FinDesign>& out) {
   }
 }
 
-// Whether the fin is printed from the database's materials (so the printer's thickness error applies).
-bool printed(const MaterialDatabase& db, const FinDesign& d) {
-  if (!d.fin.voxel_field.empty()) return true;  // its resins are the database's (validated on reading)
-  for (const FinBand& b : d.fin.bands)
-    if (!b.material.code.empty() && db.find(b.material.code) != nullptr) return true;
-  return !d.fin.material.code.empty() && db.find(d.fin.material.code) != nullptr;
-}
-
 Plan variants(const MaterialDatabase& db, const FinDesign& d, std::vector<FinDesign>& out) {
   Plan p;
   out.push_back(d);
@@ -103,10 +94,8 @@ Plan variants(const MaterialDatabase& db, const FinDesign& d, std::vector<FinDes
       }
   }
   if (!d.fin.voxel_field.empty()) {
-    p.per_source = true;
     voxel_sources(d, p, out);
   } else if (!d.fin.bands.empty()) {
-    p.per_source = true;
     band_sources(d, p, out);
   } else if (const Material* m = d.fin.material.code.empty() ? nullptr : db.find(d.fin.material.code);
              m != nullptr && m->modulus_pa && m->modulus_pa->max > m->modulus_pa->min) {
@@ -115,7 +104,7 @@ Plan variants(const MaterialDatabase& db, const FinDesign& d, std::vector<FinDes
       v.fin.material.youngs_modulus_pa = high ? m->modulus_pa->max : m->modulus_pa->min;
     });
   }
-  if (printed(db, d)) {
+  if (printed_from_database(db, d)) {
     p.thickness = true;
     for (const double err : {db.printer().thickness_error_min_m, db.printer().thickness_error_max_m}) {
       FinDesign v = d;
@@ -136,7 +125,7 @@ double uniform_sd(double a, double nominal, double b) {
 SpeedInterval reduce(const FinDesign& d, const Plan& p, std::span<const SimulationResult> r) {
   SpeedInterval s;
   s.simulations = static_cast<int>(p.size());
-  s.per_source = p.per_source;
+  s.per_source = !d.fin.voxel_field.empty() || !d.fin.bands.empty();
   for (const auto& x : r) s.valid = s.valid && x.valid;
   s.nominal_cm_s = steady_cm_s(r[0]);
   std::size_t k = 1;
@@ -155,7 +144,7 @@ SpeedInterval reduce(const FinDesign& d, const Plan& p, std::span<const Simulati
   double modulus_var = 0.0;
   for (const std::string& name : p.modulus_sources) {
     const double sd = uniform_sd(steady_cm_s(r[k]), s.nominal_cm_s, steady_cm_s(r[k + 1]));
-    if (p.per_source) s.modulus_sources_sd_cm_s.emplace_back(name, sd);
+    if (s.per_source) s.modulus_sources_sd_cm_s.emplace_back(name, sd);
     modulus_var += sd * sd;
     s.modulus_sd_cm_s = sd;  // one source: its sd exactly
     k += 2;
@@ -196,6 +185,13 @@ nlohmann::json speed_interval_fields(const SpeedInterval& s) {
 }
 
 }  // namespace
+
+bool printed_from_database(const MaterialDatabase& db, const FinDesign& d) {
+  if (!d.fin.voxel_field.empty()) return true;  // its resins are the database's (validated on reading)
+  for (const FinBand& b : d.fin.bands)
+    if (!b.material.code.empty() && db.find(b.material.code) != nullptr) return true;
+  return !d.fin.material.code.empty() && db.find(d.fin.material.code) != nullptr;
+}
 
 nlohmann::json speed_interval_to_json(const SpeedInterval& s) {
   nlohmann::json j = speed_interval_fields(s);

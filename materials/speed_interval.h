@@ -49,6 +49,10 @@ SpeedInterval predict_speed_interval(const MaterialDatabase& db, const FinDesign
 // The same, simulated on this thread (inside a job that is already one of many in parallel).
 SpeedInterval predict_speed_interval(const MaterialDatabase& db, const FinDesign& design);
 
+// Whether the fin is printed from the database's materials: a bound fin, a band with a code, or a voxel
+// blend of two resins. Such a print has the printer's thickness error; a trial plan gives it a range.
+bool printed_from_database(const MaterialDatabase& db, const FinDesign& design);
+
 // {"nominal", "low", "high", "sd", "sd_coefficients", "sd_modulus", "sd_thickness", "sd_model_gap"} in
 // cm/s, "quantile", "valid", "simulations"; for a banded or voxel fin "sd_modulus_sources" too
 // ({source: sd}).

@@ -23,7 +23,7 @@ constexpr double kPi = std::numbers::pi;
 // The mean is that of a periodic state. A soft fin's start-up decays slowly: after a fixed 4 cycles
 // from rest a 0.1 GPa paper fin was still 3 % off.
 constexpr double kCycleTolerance = 1e-8;
-constexpr int kMinCycles = 2, kMaxCycles = 400;
+constexpr int kMaxCycles = 400;
 
 struct ServoCommand {
   double angle, rate, acceleration;
@@ -196,7 +196,7 @@ double periodic_mean_thrust(AnchoredChain& ch, const GaitDef& gait, int steps_pe
   for (int cycle = 2; cycle <= kMaxCycles && std::isfinite(last); ++cycle) {
     const double mean = cycle_mean_thrust(ch, gait, steps_per_cycle);
     const double scale = std::max({std::abs(mean), std::abs(last), ch.thrust_scale});
-    if (cycle >= kMinCycles && std::abs(mean - last) <= kCycleTolerance * scale) return mean;
+    if (std::abs(mean - last) <= kCycleTolerance * scale) return mean;
     last = mean;
   }
   return last;

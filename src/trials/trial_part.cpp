@@ -82,14 +82,6 @@ PartDescription describe_part(const MaterialDatabase& db, const FinDesign& desig
   return p;
 }
 
-bool printed_from_database(const FinDesign& design) {
-  const FinDef& f = design.fin;
-  if (!f.material.code.empty() || !f.voxel_field.empty()) return true;
-  for (const FinBand& b : f.bands)
-    if (!b.material.code.empty()) return true;
-  return false;
-}
-
 std::string part_text(const PartDescription& p) {
   std::ostringstream o;
   o << p.voxels;

@@ -28,9 +28,6 @@ struct PartDescription {
 };
 
 PartDescription describe_part(const MaterialDatabase& db, const FinDesign& design);
-// Whether the part is printed from the database's materials: a bound fin, a band with a code, or a voxel
-// blend of two resins. A plan gives such a fin a speed range.
-bool printed_from_database(const FinDesign& design);
 
 // One line for the key and stdout: "FLX9895-DM 0-40 %, RGD835 40-100 %; 10 x 3.0 -> 4.5 cm; 2 -> 1 mm".
 std::string part_text(const PartDescription& part);

@@ -168,7 +168,7 @@ TrialPlan make_trial_plan(const std::vector<std::string>& files, const TrialPlan
     fin.resins = part.resins;
     if (!fin.design.fin.material.code.empty())
       fin.material_name = db.at(fin.design.fin.material.code, f + ": fin.material").name;
-    if (printed_from_database(fin.design)) {
+    if (printed_from_database(db, fin.design)) {
       const PartSpeedRange r = part_speed_range(db, fin.design, def.threads, def.interrupt);
       fin.predicted_cm_s = r.nominal_cm_s;
       fin.predicted_min_cm_s = r.min_cm_s;
