@@ -21,6 +21,9 @@ void add_design_flags(CLI::App& c, DesignFlags& f) {
   c.add_option("--duration", f.duration, "swimming time from rest, e.g. 10s [default 10s]");
   c.add_option("--dt", f.dt, "ODE time step, e.g. 2ms [default 4ms]");
   c.add_option("--hydro", f.hydro, "segment forces: lumped (the paper) or distributed [default lumped]");
+  c.add_option("--constraint-solver", f.constraint_solver,
+               "the joints' solve: dense (ODE's dense step, the reference) or chain (the same equations in "
+               "linear time) [default dense]");
 }
 
 void add_database_flags(CLI::App& c, DatabaseFlags& f) {
@@ -104,6 +107,10 @@ const DesignFlag kDesignFlags[] = {
     {&DesignFlags::hydro, "--hydro", "simulation.hydro_forces",
      [](FinDesign& d, const std::string& v) {
        d.simulation.hydro_distribution = parse_hydro_distribution(v, "--hydro");
+     }},
+    {&DesignFlags::constraint_solver, "--constraint-solver", "simulation.constraint_solver",
+     [](FinDesign& d, const std::string& v) {
+       d.simulation.constraint_solver = parse_constraint_solver(v, "--constraint-solver");
      }},
 };
 

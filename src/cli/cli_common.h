@@ -15,7 +15,7 @@ namespace finforge::cli {
 // Flags that override a design file's values. Not given: nullopt (given empty, it is an error).
 struct DesignFlags {
   std::optional<std::string> modulus, length, height, thickness, segments, frequency, amplitude, bias,
-      duration, dt, hydro;
+      duration, dt, hydro, constraint_solver;
 };
 
 void add_design_flags(CLI::App& command, DesignFlags& flags);

@@ -2,6 +2,8 @@
 #include <iomanip>
 #include <iostream>
 #include <memory>
+#include <sstream>
+#include <vector>
 
 #include "cli/cli_common.h"
 #include "cli/commands.h"
@@ -19,8 +21,8 @@ struct BenchArgs {
   int seeds = 10;
   int threads = 0;
   std::string examples = "examples";
-  std::string design;   // "": the paper fin
-  int iterations = 50;  // the iterative step's, with --design
+  std::string design;  // "": the paper fin
+  int iterations = 0;  // > 0: the iterative step's too, with --design
   DatabaseFlags database;
 };
 
@@ -59,9 +61,46 @@ int run_optimizer_bench(const BenchArgs& args) {
   return 0;
 }
 
+// A design: the cost as the chain grows, ODE's dense step (the reference) against the chain step (and,
+// with --iterations, ODE's iterative step), each with the steady speed it gives.
+void print_design_table(const FinDesign& defaults, const BenchArgs& args) {
+  struct Column {
+    const char* name;
+    ConstraintSolver solver;
+    int iterations;
+  };
+  std::vector<Column> columns{{"dense", ConstraintSolver::kDense, 0}, {"chain", ConstraintSolver::kChain, 0}};
+  if (args.iterations > 0) columns.push_back({"iterative", ConstraintSolver::kDense, args.iterations});
+  std::cout << "  N   ";
+  for (const Column& c : columns)
+    std::cout << std::left << std::setw(24) << (std::string(c.name) + " ms, cm/s");
+  std::cout << (columns.size() > 2 ? "chain, iterative vs dense\n" : "chain vs dense\n");
+  for (const int segments : {6, 12, 24, 48}) {
+    std::cout << "  " << std::left << std::setw(4) << segments;
+    std::vector<double> speeds;
+    for (const Column& c : columns) {
+      FinDesign d = defaults;
+      d.simulation.constraint_solver = c.solver;
+      d.simulation.solver_iterations = c.iterations;
+      const double rate = evaluations_per_second(d, segments, args.seconds);
+      speeds.push_back(steady_cm_s(d, segments));
+      std::ostringstream cell;
+      cell << std::setprecision(3) << 1000.0 / rate << ", " << std::setprecision(5) << speeds.back();
+      std::cout << std::setw(24) << cell.str();
+    }
+    for (std::size_t i = 1; i < speeds.size(); ++i)
+      std::cout << (i > 1 ? ", " : "") << std::showpos << std::setprecision(3)
+                << 100 * (speeds[i] / speeds[0] - 1) << std::noshowpos << " %";
+    std::cout << "\n";
+  }
+}
+
 int run_bench(const BenchArgs& args) {
   if (!(args.seconds > 0 && args.seconds <= 600))  // inf or nan would measure forever
     throw InputError("--seconds: " + std::to_string(args.seconds) + " is out of range (expected 0 .. 600 s)");
+  if (args.iterations < 0 || args.iterations > 1000)
+    throw InputError("--iterations: " + std::to_string(args.iterations) +
+                     " is out of range (expected 0 .. 1000)");
   if (args.optimizers) return run_optimizer_bench(args);
   const FinDesign defaults =
       args.design.empty() ? FinDesign{} : read_design_file(args.design, load_database(args.database).get());
@@ -76,21 +115,7 @@ int run_bench(const BenchArgs& args) {
     }
     return 0;
   }
-  // A design: the cost as the chain grows, ODE's dense step against its iterative one (at the
-  // iteration count --iterations), each with the steady speed it gives.
-  std::cout << "  N    dense ms  steady cm/s   iterative ms  steady cm/s  vs dense\n";
-  for (const int segments : {6, 12, 24, 48}) {
-    FinDesign quick = defaults;
-    quick.simulation.solver_iterations = args.iterations;
-    const double dense_rate = evaluations_per_second(defaults, segments, args.seconds);
-    const double quick_rate = evaluations_per_second(quick, segments, args.seconds);
-    const double dense_speed = steady_cm_s(defaults, segments), quick_speed = steady_cm_s(quick, segments);
-    std::cout << "  " << std::left << std::setw(5) << segments << std::setw(10) << std::setprecision(3)
-              << 1000.0 / dense_rate << std::setw(14) << std::setprecision(5) << dense_speed << std::setw(15)
-              << std::setprecision(3) << 1000.0 / quick_rate << std::setw(13) << std::setprecision(5)
-              << quick_speed << std::showpos << std::setprecision(3) << 100 * (quick_speed / dense_speed - 1)
-              << std::noshowpos << " %\n";
-  }
+  print_design_table(defaults, args);
   return 0;
 }
 
@@ -103,8 +128,10 @@ void register_bench(CLI::App& app, int& status) {
       "Measure simulator throughput (evaluations per second), or with --optimizers the optimisers' cost.");
   c->add_option("--seconds", args->seconds, "minimum measuring time per case, s [default 3]");
   c->add_option("--design", args->design,
-                "a design: its cost and steady speed at 6, 12, 24 and 48 segments, dense and iterative step");
-  c->add_option("--iterations", args->iterations, "the iterative step's SOR iterations [default: 50]");
+                "a design: its cost and steady speed at 6, 12, 24 and 48 segments, dense and chain step");
+  c->add_option(
+      "--iterations", args->iterations,
+      "--design: ODE's iterative step too, at this many SOR iterations (1 .. 1000) [default: not run]");
   c->add_flag("--optimizers", args->optimizers,
               "instead: simulations each optimiser needs to reach the best known fitness (docs/results.md)");
   c->add_option("--seeds", args->seeds, "--optimizers: runs per algorithm and problem [default 10]");

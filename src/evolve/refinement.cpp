@@ -18,6 +18,9 @@ ExperimentDef at_resolution(const ExperimentDef& experiment, int segments) {
   e.design.fin.segments = segments;
   // The distributed forces converge faster in N than the paper's lumped ones (docs/shaped-fins.md).
   e.design.simulation.hydro_distribution = HydroDistribution::kDistributed;
+  // The dense step's equations in linear time: a 48-segment rung costs about 5x a 6-segment one, not
+  // 50x (docs/results.md, "A step that scales").
+  e.design.simulation.constraint_solver = ConstraintSolver::kChain;
   return e;
 }
 

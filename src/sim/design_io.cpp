@@ -140,6 +140,9 @@ void read_simulation(JsonObjectReader& r, FinDesign& d) {
   std::string hydro;
   if (r.string("hydro_forces", hydro))
     d.simulation.hydro_distribution = parse_hydro_distribution(hydro, r.field("hydro_forces"));
+  std::string solver;
+  if (r.string("constraint_solver", solver))
+    d.simulation.constraint_solver = parse_constraint_solver(solver, r.field("constraint_solver"));
   r.reject_unknown_keys();
 }
 
@@ -189,6 +192,12 @@ HydroDistribution parse_hydro_distribution(const std::string& text, const std::s
   if (text == "lumped") return HydroDistribution::kLumped;
   if (text == "distributed") return HydroDistribution::kDistributed;
   throw InputError(field + ": '" + text + "' is not known (expected lumped or distributed)");
+}
+
+ConstraintSolver parse_constraint_solver(const std::string& text, const std::string& field) {
+  if (text == "dense") return ConstraintSolver::kDense;
+  if (text == "chain") return ConstraintSolver::kChain;
+  throw InputError(field + ": '" + clip_for_message(text) + "' is not known (expected dense or chain)");
 }
 
 FinDesign design_from_json(const nlohmann::json& document, const std::string& source,
@@ -247,6 +256,8 @@ nlohmann::json design_to_json(const FinDesign& d) {
   if (d.body.added_mass_coupling) j["body"]["added_mass_coupling"] = true;  // absent: the paper's model
   j["simulation"]["hydro_forces"] =
       d.simulation.hydro_distribution == HydroDistribution::kLumped ? "lumped" : "distributed";
+  if (d.simulation.constraint_solver == ConstraintSolver::kChain)  // absent: the dense reference
+    j["simulation"]["constraint_solver"] = "chain";
   if (d.calibration) j["calibration"] = calibration_to_json(*d.calibration);
   return j;
 }

@@ -18,6 +18,12 @@ enum class HydroDistribution {
   kDistributed,  // integrated along the segment: adds the plate's rotational added inertia m l^3 / 12
 };
 
+// How the fin's joints are solved each step (docs/results.md, "A step that scales").
+enum class ConstraintSolver {
+  kDense,  // ODE's dense step (dWorldStep with the joints): the reference and the default
+  kChain,  // the same equations in linear time (sim/chain_constraints.h); ODE integrates the bodies
+};
+
 // A control point of the planform: the span at a fraction of the chord (docs/shaped-fins.md).
 struct SpanPoint {
   double chord_fraction = 0.0;  // 0 (root) .. 1 (trailing edge); strictly increasing along a profile
@@ -106,6 +112,9 @@ struct SimulationDef {
   // (dWorldQuickStep) with this many SOR iterations, 1 .. 1000. Not a design-file key: `bench --design`
   // measured it far from the dense step on chains of 12 segments or more (docs/results.md).
   int solver_iterations = 0;
+  // Design-file key "constraint_solver": "dense" (the default, not written) or "chain". Ignored (dense)
+  // when solver_iterations > 0.
+  ConstraintSolver constraint_solver = ConstraintSolver::kDense;
 };
 
 // What a tank calibration (`trials analyze`) leaves in the design it writes: how far to trust the fitted

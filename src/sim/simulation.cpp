@@ -7,8 +7,10 @@
 #include <mutex>
 #include <numbers>
 #include <sstream>
+#include <tuple>
 
 #include "sim/hydrodynamics.h"
+#include "sim/ode_chain_step.h"
 
 namespace finforge {
 namespace {
@@ -82,6 +84,8 @@ std::string describe(const char* what, double value, const char* unit) {
 // servo feedback's address.
 struct OdeWorld {
   explicit OdeWorld(const FishModel& model);
+  void make_ode_joints(const FishModel& model, double tail_x);
+  void make_chain_joints(const FishModel& model, double tail_x);
   OdeWorld(const OdeWorld&) = delete;
   OdeWorld& operator=(const OdeWorld&) = delete;
 
@@ -93,6 +97,7 @@ struct OdeWorld {
   std::vector<dBodyID> segments;  // base to tip
   std::vector<dJointID> motors;   // motors[0]: servo; motors[i]: spring between segments i-1 and i
   dJointFeedback servo_feedback{};
+  std::unique_ptr<OdeChainStep> chain;  // the chain step's joints, instead of ODE's (then no motors)
 };
 
 // What changes during a rollout (MuJoCo's mjData), sized once: the step allocates nothing.
@@ -101,11 +106,15 @@ struct RolloutState {
       : yaws(segments + 1, 0.0),
         joint_angle(segments, 0.0),
         previous_velocity(segments, Vec2::Zero()),
+        ode_angles(segments, 0.0),
         segment_poses(segments) {}
   std::vector<double> yaws;         // body, then segments: kept current after every step
   std::vector<double> joint_angle;  // servo angle, then each passive joint (rad)
   std::vector<Vec2> previous_velocity;
   Vec2 previous_body_velocity = Vec2::Zero();
+  std::vector<double> ode_angles;    // joint_angle as ODE's angular motors take it
+  double servo_rate = 0.0;           // the servo row's velocity target, ODE's sign (rad/s)
+  double chain_servo_torque = 0.0;   // the chain step's servo torque on the first segment, N m
   std::vector<Pose2> segment_poses;  // observer frames only
   double unwrapped_yaw = 0.0, last_yaw = 0.0;
   double work_j = 0.0, servo_torque = 0.0, peak_servo_torque = 0.0;
@@ -134,15 +143,35 @@ OdeWorld::OdeWorld(const FishModel& model)
   set_planar_mass(body, model.body_ode_mass_kg, model.body_ode_yaw_inertia_kg_m2);
   dBodySetPosition(body, 0, 0, 0);
 
-  // Each joint is a ball joint (3 rows) plus a one-axis angular motor about z (1 row) whose angle we
-  // supply: with the bodies held in the plane this is a hinge, at 4 constraint rows instead of 6.
   segments.resize(n_seg);
-  motors.resize(n_seg);
   for (int i = 0; i < n_seg; ++i) {
     segments[i] = dBodyCreate(w);
     set_planar_mass(segments[i], model.chain.plate_mass_kg[i] + model.chain.added_mass_kg[i],
                     model.segment_ode_yaw_inertia_kg_m2[i]);
     dBodySetPosition(segments[i], tail_x - (i + 0.5) * ls, 0, 0);
+  }
+  if (d.simulation.constraint_solver == ConstraintSolver::kChain && d.simulation.solver_iterations == 0)
+    make_chain_joints(model, tail_x);
+  else
+    make_ode_joints(model, tail_x);
+}
+
+// Implicit spring-damper through a zero-width joint stop: ERP = h k / (h k + c), CFM = 1 / (h k + c).
+std::pair<double, double> spring_stop_erp_cfm(const FishModel& model, int joint) {
+  const double dt = model.design.simulation.time_step_s;
+  const double k = model.chain.joint_stiffness_n_m[joint - 1];
+  const double hk_plus_c = dt * k + model.chain.joint_damping_n_m_s[joint - 1];
+  return {dt * k / hk_plus_c, 1.0 / hk_plus_c};
+}
+
+void OdeWorld::make_ode_joints(const FishModel& model, double tail_x) {
+  const dWorldID w = world.get();
+  const int n_seg = static_cast<int>(segments.size());
+  const double ls = model.segment_length_m;
+  // Each joint is a ball joint (3 rows) plus a one-axis angular motor about z (1 row) whose angle we
+  // supply: with the bodies held in the plane this is a hinge, at 4 constraint rows instead of 6.
+  motors.resize(n_seg);
+  for (int i = 0; i < n_seg; ++i) {
     const dBodyID parent = i == 0 ? body : segments[i - 1];
     const dJointID ball = dJointCreateBall(w, nullptr);
     dJointAttach(ball, parent, segments[i]);
@@ -154,22 +183,42 @@ OdeWorld::OdeWorld(const FishModel& model)
     dJointSetAMotorAxis(motors[i], 0, 1, 0, 0, 1);
     dJointSetAMotorAngle(motors[i], 0, 0.0);
   }
-  dJointSetAMotorParam(motors[0], dParamFMax, d.gait.servo_torque_limit_n_m);
+  dJointSetAMotorParam(motors[0], dParamFMax, model.design.gait.servo_torque_limit_n_m);
   dJointSetFeedback(motors[0], &servo_feedback);
-  // Implicit spring-damper through a zero-width joint stop: ERP = h k / (h k + c), CFM = 1 / (h k + c).
-  const double dt = d.simulation.time_step_s;
   for (int i = 1; i < n_seg; ++i) {
-    const double k = model.chain.joint_stiffness_n_m[i - 1];
-    const double hk_plus_c = dt * k + model.chain.joint_damping_n_m_s[i - 1];
+    const auto [erp, cfm] = spring_stop_erp_cfm(model, i);
     dJointSetAMotorParam(motors[i], dParamLoStop, 0.0);
     dJointSetAMotorParam(motors[i], dParamHiStop, 0.0);
-    dJointSetAMotorParam(motors[i], dParamStopERP, dt * k / hk_plus_c);
-    dJointSetAMotorParam(motors[i], dParamStopCFM, 1.0 / hk_plus_c);
+    dJointSetAMotorParam(motors[i], dParamStopERP, erp);
+    dJointSetAMotorParam(motors[i], dParamStopCFM, cfm);
   }
 }
 
+// The same joints for the chain step: anchors in each body's frame, as ODE's ball keeps them (the bodies
+// start unrotated), and the world's ERP and CFM, as ODE's joints take them at creation.
+void OdeWorld::make_chain_joints(const FishModel& model, double tail_x) {
+  const int n_seg = static_cast<int>(segments.size());
+  const double ls = model.segment_length_m;
+  std::vector<dBodyID> bodies{body};
+  std::vector<OdeChainJoint> joints(n_seg);
+  for (int i = 0; i < n_seg; ++i) {
+    const dBodyID parent = i == 0 ? body : segments[i - 1];
+    const double anchor_x = tail_x - i * ls;
+    joints[i].parent_anchor_local = Vec2(anchor_x - dBodyGetPosition(parent)[0], 0.0);
+    joints[i].child_anchor_local = Vec2(anchor_x - dBodyGetPosition(segments[i])[0], 0.0);
+    if (i > 0) std::tie(joints[i].stop_erp, joints[i].stop_cfm) = spring_stop_erp_cfm(model, i);
+    bodies.push_back(segments[i]);
+    // A joint of no rows (an angular motor with no axis) keeps the chain one island: ODE then steps
+    // the bodies together, not as N + 1 islands each with its own set-up.
+    dJointAttach(dJointCreateAMotor(world.get(), nullptr), parent, segments[i]);
+  }
+  const double erp = dWorldGetERP(world.get()), cfm = dWorldGetCFM(world.get());
+  chain = std::make_unique<OdeChainStep>(std::move(bodies), std::move(joints), erp, cfm, cfm,
+                                         model.design.gait.servo_torque_limit_n_m);
+}
+
 // Servo: track the sinusoid's position and velocity at the end of the step.
-void drive_servo(OdeWorld& w, const RolloutState& s, const GaitDef& gait, const StepConstants& c, long step) {
+void drive_servo(OdeWorld& w, RolloutState& s, const GaitDef& gait, const StepConstants& c, long step) {
   const double t_next = (step + 1) * c.dt;
   const double phase = c.omega_drive * t_next;
   // Soft start: the command's envelope rises as (1 - cos) over the ramp, so the servo never jumps in
@@ -182,11 +231,11 @@ void drive_servo(OdeWorld& w, const RolloutState& s, const GaitDef& gait, const 
   const double theta_target = env * (gait.bias_rad + gait.amplitude_rad * std::sin(phase));
   const double theta_rate_target = env * gait.amplitude_rad * c.omega_drive * std::cos(phase) +
                                    env_rate * (gait.bias_rad + gait.amplitude_rad * std::sin(phase));
-  dJointSetAMotorParam(
-      w.motors[0], dParamVel,
-      kOdeAngleSign * (theta_rate_target + c.servo_gain * (theta_target - s.joint_angle[0])));
-  for (std::size_t i = 0; i < w.motors.size(); ++i)
-    dJointSetAMotorAngle(w.motors[i], 0, kOdeAngleSign * s.joint_angle[i]);
+  s.servo_rate = kOdeAngleSign * (theta_rate_target + c.servo_gain * (theta_target - s.joint_angle[0]));
+  for (std::size_t i = 0; i < s.joint_angle.size(); ++i) s.ode_angles[i] = kOdeAngleSign * s.joint_angle[i];
+  if (w.chain) return;
+  dJointSetAMotorParam(w.motors[0], dParamVel, s.servo_rate);
+  for (std::size_t i = 0; i < w.motors.size(); ++i) dJointSetAMotorAngle(w.motors[i], 0, s.ode_angles[i]);
 }
 
 // Fin: reactive force on every segment, explicit remainder only; the tip force on the last one.
@@ -244,8 +293,24 @@ void apply_body_forces(OdeWorld& w, RolloutState& s, const FishModel& model, con
   dBodyAddTorque(w.body, 0, 0, moment);
 }
 
-// Every body back onto the plane; the yaws and joint angles brought up to date.
+// Every body back onto the plane; the yaws and joint angles brought up to date. The chain step needs no
+// projection: its forces lie in the plane and its torques about z, so ODE's integration keeps z, roll and
+// pitch exactly zero.
 void project_to_plane(OdeWorld& w, RolloutState& s) {
+  if (w.chain) {
+    // Each joint's angle from the two rotations (one atan2, no wrap); a segment's yaw as its parent's
+    // plus the joint's, which only the observer's frames use.
+    s.yaws[0] = yaw_of(w.body);
+    const dReal* parent = dBodyGetRotation(w.body);
+    for (std::size_t i = 0; i < w.segments.size(); ++i) {
+      const dReal* child = dBodyGetRotation(w.segments[i]);
+      s.joint_angle[i] = std::atan2(child[4] * parent[0] - child[0] * parent[4],
+                                    child[0] * parent[0] + child[4] * parent[4]);
+      s.yaws[i + 1] = s.yaws[i] + s.joint_angle[i];
+      parent = child;
+    }
+    return;
+  }
   s.yaws[0] = project_body_to_plane(w.body);
   for (std::size_t i = 0; i < w.segments.size(); ++i) {
     s.yaws[i + 1] = project_body_to_plane(w.segments[i]);
@@ -255,7 +320,8 @@ void project_to_plane(OdeWorld& w, RolloutState& s) {
 
 // The servo's torque, peak and work over the step just taken.
 void record_servo(const OdeWorld& w, RolloutState& s, double dt) {
-  s.servo_torque = w.servo_feedback.t2[2];  // the angular motor applies a pure torque
+  // the angular motor applies a pure torque
+  s.servo_torque = w.chain ? s.chain_servo_torque : w.servo_feedback.t2[2];
   const double relative_rate = dBodyGetAngularVel(w.segments[0])[2] - dBodyGetAngularVel(w.body)[2];
   s.work_j += s.servo_torque * relative_rate * dt;
   s.peak_servo_torque = std::max(s.peak_servo_torque, std::abs(s.servo_torque));
@@ -408,6 +474,7 @@ SimulationResult simulate(const FishModel& model, const SimulationOptions& optio
     drive_servo(w, s, d.gait, c, step);
     apply_fin_forces(w, s, model, c, step);
     apply_body_forces(w, s, model, c, step);
+    if (w.chain) s.chain_servo_torque = w.chain->add_constraint_forces(s.servo_rate, s.ode_angles, dt);
     if (d.simulation.solver_iterations > 0)
       dWorldQuickStep(w.world.get(), dt);
     else

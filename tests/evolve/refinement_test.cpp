@@ -78,6 +78,7 @@ TEST(Refinement, TheReportedBestIsTheConvergedFigureAndItsDesignReproducesIt) {
   EXPECT_EQ(best.fin.segments, results.at("best").at("segments").get<int>());
   EXPECT_GT(best.fin.segments, 3);
   EXPECT_EQ(best.simulation.hydro_distribution, HydroDistribution::kDistributed);
+  EXPECT_EQ(best.simulation.constraint_solver, ConstraintSolver::kChain);  // the ladder's linear-time step
   EXPECT_EQ(simulate(make_model(best)).mean_speed_m_s * 100.0, r.best.best.evaluation.fitness);
   EXPECT_GT(r.simulations, r.evaluations);  // the refinement's runs are counted
 }

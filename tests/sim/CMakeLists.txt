@@ -1,7 +1,7 @@
 finforge_test(sim_tests
   SOURCES fin_design_test.cpp hydrodynamics_test.cpp simulation_test.cpp simulation_stability_test.cpp
           simulation_accuracy_test.cpp analytic_model_test.cpp fin_shape_test.cpp root_strain_test.cpp
-          design_fields_test.cpp
+          design_fields_test.cpp chain_constraints_test.cpp
   LIBS finforge_sim)
 # The batch API and the sweep: threaded, so also run under ThreadSanitizer.
 finforge_test(sim_batch_tests SOURCES batch_test.cpp LIBS finforge_sim LABELS "threads")

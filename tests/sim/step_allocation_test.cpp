@@ -54,9 +54,11 @@ TEST(StepAllocation, NoHeapAllocationAfterTheFirstStep) {
   dSetAllocHandler(counting_alloc);
   dSetReallocHandler(counting_realloc);
   dSetFreeHandler(counting_free);
-  for (const int segments : {3, 10}) {
+  for (const int segments : {3, 10, 24}) {
     finforge::FinDesign d;
     d.fin.segments = segments;
+    // the chain step (sim/chain_constraints.h) from 24 segments: its solve allocates nothing either
+    if (segments == 24) d.simulation.constraint_solver = finforge::ConstraintSolver::kChain;
     d.simulation.duration_s = 2.0;
     const finforge::FishModel model = finforge::make_model(d);
     AllocationWatch watch;
