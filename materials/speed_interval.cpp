@@ -27,7 +27,8 @@ double steady_cm_s(const SimulationResult& r) {
 //     its exponent over their ranges (sim/voxel_field.h), each alone.
 struct Plan {
   std::size_t coefficients = 0;
-  std::vector<std::string> modulus_sources;  // names, in the variants' order
+  std::vector<double> coefficient_log_spans;  // log(high / low) of each coefficient's pair
+  std::vector<std::string> modulus_sources;   // names, in the variants' order
   bool thickness = false;
   std::size_t size() const { return 1 + 2 * coefficients + 2 * modulus_sources.size() + (thickness ? 2 : 0); }
 };
@@ -86,12 +87,21 @@ Plan variants(const MaterialDatabase& db, const FinDesign& d, std::vector<FinDes
   out.push_back(d);
   if (d.calibration) {
     p.coefficients = d.calibration->coefficients.size();
-    for (const std::string& key : d.calibration->coefficients)
+    for (const std::string& key : d.calibration->coefficients) {
+      // A coefficient fitted near its range's end gets a one-sided difference there, not a design the
+      // simulator refuses (a fin force scale of 9.8 and +5 % is past the range's 10).
+      double span = 0.0;
       for (const double sign : {-1.0, 1.0}) {
         FinDesign v = d;
-        set_coefficient(v, key, coefficient(d, key) * std::exp(sign * kCoefficientLogStep));
+        const double stepped = coefficient(d, key) * std::exp(sign * kCoefficientLogStep);
+        if (coefficient_in_range(key, stepped)) {
+          set_coefficient(v, key, stepped);
+          span += kCoefficientLogStep;
+        }
         out.push_back(v);
       }
+      p.coefficient_log_spans.push_back(span);
+    }
   }
   if (!d.fin.voxel_field.empty()) {
     voxel_sources(d, p, out);
@@ -133,7 +143,7 @@ SpeedInterval reduce(const FinDesign& d, const Plan& p, std::span<const Simulati
   if (p.coefficients > 0) {
     const CalibrationDef& c = *d.calibration;
     for (std::size_t j = 0; j < p.coefficients; ++j, k += 2)
-      s.gradient_cm_s.push_back((steady_cm_s(r[k + 1]) - steady_cm_s(r[k])) / (2 * kCoefficientLogStep));
+      s.gradient_cm_s.push_back((steady_cm_s(r[k + 1]) - steady_cm_s(r[k])) / p.coefficient_log_spans[j]);
     for (std::size_t i = 0; i < p.coefficients; ++i)
       for (std::size_t j = 0; j < p.coefficients; ++j)
         var += s.gradient_cm_s[i] * c.log_covariance[i * p.coefficients + j] * s.gradient_cm_s[j];

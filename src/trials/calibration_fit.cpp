@@ -96,11 +96,14 @@ struct Fit {
     std::vector<double> j(m * p);
     for (std::size_t k = 0; k < p; ++k) {
       std::vector<double> lo = c.x, hi = c.x;
-      lo[k] -= kCoefficientLogStep;
-      hi[k] += kCoefficientLogStep;
+      // One-sided at a range's end: a fitted value near it must not step into a refused design.
+      double span = 0.0;
+      if (coefficient_in_range(c.keys[k], std::exp(c.x[k] - kCoefficientLogStep)))
+        lo[k] -= kCoefficientLogStep, span += kCoefficientLogStep;
+      if (coefficient_in_range(c.keys[k], std::exp(c.x[k] + kCoefficientLogStep)))
+        hi[k] += kCoefficientLogStep, span += kCoefficientLogStep;
       const std::vector<double> a = speeds(c.keys, lo), b = speeds(c.keys, hi);
-      for (std::size_t r = 0; r < m; ++r)
-        j[r * p + k] = (b[with_data[r]] - a[with_data[r]]) / (2 * kCoefficientLogStep);
+      for (std::size_t r = 0; r < m; ++r) j[r * p + k] = (b[with_data[r]] - a[with_data[r]]) / span;
     }
     return j;
   }

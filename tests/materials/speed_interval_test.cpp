@@ -96,5 +96,27 @@ TEST(SpeedIntervalSources, AUniformBoundFinKeepsItsOneSourceAndItsJson) {
   EXPECT_FALSE(speed_interval_to_json(s).contains("sd_modulus_sources"));
 }
 
+// A calibration can end near a coefficient's range (a fin force scale of 9.8, its range 0.01 .. 10): the
+// interval's derivative is one-sided there, not a +5 % design the simulator refuses.
+TEST(SpeedIntervalSources, ACoefficientAtItsRangesEndGetsAOneSidedDerivative) {
+  const MaterialDatabase& db = default_material_database();
+  ThreadPool pool(2);
+  FinDesign d;
+  d.simulation.duration_s = 6.0;
+  d.fin.material = db.fin_material("FLX9895-DM", "test");
+  d.water.fin_added_mass_coefficient = 9.8;
+  CalibrationDef c;
+  c.coefficients = {"fin_added_mass_coefficient"};
+  c.log_covariance = {0.01};
+  d.calibration = c;
+  const SpeedInterval s = predict_speed_interval(db, d, pool);
+  ASSERT_TRUE(s.valid);
+  FinDesign low = d;
+  low.water.fin_added_mass_coefficient = 9.8 * std::exp(-kCoefficientLogStep);
+  ASSERT_EQ(s.gradient_cm_s.size(), 1u);
+  EXPECT_NEAR(s.gradient_cm_s[0], (steady_cm_s(d) - steady_cm_s(low)) / kCoefficientLogStep, 1e-9);
+  EXPECT_GT(s.coefficients_sd_cm_s, 0.0);
+}
+
 }  // namespace
 }  // namespace finforge
