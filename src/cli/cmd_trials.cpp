@@ -44,6 +44,7 @@ struct TrialsArgs {
   int labs = 1, rounds = 2;
   std::string arms = "both", truth = "in-family", lab_coefficients = "auto";
   bool quiet = false;
+  bool converged = false;  // plan, next, lab
   int threads = 0;
 };
 
@@ -63,6 +64,7 @@ int run_plan(const TrialsArgs& a) {
   }
   def.threads = a.threads;
   def.blind = !a.open;
+  def.converged = a.converged;
   const TrialPlan plan = make_trial_plan(a.design_files, def, *load_database(a.database));
   const OutputFolderLock lock(a.out, "--out");
   write_trial_plan(plan, a.out);
@@ -135,6 +137,7 @@ NextOptions next_options(const TrialsArgs& a) {
   o.random = a.random;
   o.seed = static_cast<std::uint64_t>(parse_integer(a.seed, "--seed"));
   o.threads = a.threads;
+  o.converged = a.converged;
   return o;
 }
 
@@ -172,6 +175,7 @@ int run_next(const TrialsArgs& a) {
   def.assumed_sd_m_s = o.trial_sd_cm_s / 100.0;
   def.threads = a.threads;
   def.blind = !a.open;
+  def.converged = o.converged;
   validate(def);  // before anything is written: a refusal leaves nothing behind
   const OutputFolderLock lock(a.out, "--out");
   write_next_fins(choice, def, db, a.out);
@@ -220,7 +224,8 @@ double median(std::vector<double> v) {
   return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
 }
 
-int run_lab(const TrialsArgs& a) {
+// The lab's options from the flags, each checked.
+LabOptions lab_options(const TrialsArgs& a) {
   if (a.labs < 1 || a.labs > 1000)
     throw InputError("--labs: " + std::to_string(a.labs) + " is out of range (expected 1 .. 1000)");
   if (a.arms != "both" && a.arms != "next" && a.arms != "random")
@@ -236,6 +241,15 @@ int run_lab(const TrialsArgs& a) {
   o.fins_per_round = a.fins;
   o.replicates = parse_integer(a.replicates, "--replicates");
   o.threads = a.threads;
+  o.converged = a.converged;
+  return o;
+}
+
+int run_lab(const TrialsArgs& a) {
+  LabOptions o = lab_options(a);
+  // The folder is taken before the labs run (minutes), not refused after them.
+  std::optional<OutputFolderLock> lock;
+  if (a.out != "trials") lock.emplace(a.out, "--out");
   const auto first = static_cast<std::uint64_t>(parse_integer(a.seed, "--seed"));
   // Progress on stderr: a lab takes a minute or more (stdout keeps the table).
   const auto started = std::chrono::steady_clock::now();
@@ -290,8 +304,7 @@ int run_lab(const TrialsArgs& a) {
                 << " %, median 95 % half-width " << 100 * median(half_widths[arm])
                 << " % of the prediction\n";
   }
-  if (a.out != "trials") {
-    const OutputFolderLock lock(a.out, "--out");
+  if (lock) {
     write_file_atomically((std::filesystem::path(a.out) / "lab.json").string(), all.dump(2) + "\n");
     write_design_file((std::filesystem::path(a.out) / "calibrated.json").string(), *first_model);
     std::cout << "wrote " << a.out << "/lab.json and " << a.out
@@ -322,6 +335,10 @@ void register_trials(CLI::App& app, int& status) {
   plan->add_option("--threads", a->threads, "worker threads [default: all cores]");
   plan->add_flag("--open", a->open,
                  "the open sheet (fin names and predictions on it), for pilots; default: blind, by code");
+  const char* converged_help =
+      "predict each fin on its converged chain (distributed forces, segments doubled until its speed "
+      "settles within 1 %, up to 48) instead of its design file's";
+  plan->add_flag("--converged", a->converged, converged_help);
   add_database_flags(*plan, a->database);
   plan->callback([a, &status] { status = guarded([&] { return run_plan(*a); }); });
 
@@ -343,6 +360,7 @@ void register_trials(CLI::App& app, int& status) {
   next->add_option("--out", a->out, "output folder [default: trials]");
   next->add_option("--threads", a->threads, "worker threads [default: all cores]");
   next->add_flag("--quiet", a->quiet, "no progress lines on stderr");
+  next->add_flag("--converged", a->converged, converged_help);
   add_database_flags(*next, a->database);
   next->callback([a, &status] { status = guarded([&] { return run_next(*a); }); });
 
@@ -355,6 +373,8 @@ void register_trials(CLI::App& app, int& status) {
   lab->add_option("--replicates", a->replicates, "trials per fin [default: 5]");
   lab->add_option("--arms", a->arms, "next, random or both (the same seeds) [default: both]");
   lab->add_flag("--quiet", a->quiet, "no progress lines on stderr");
+  lab->add_flag("--converged", a->converged,
+                "the model predicts every fin on its converged chain (as plan's)");
   lab->add_option("--truth", a->truth,
                   "in-family (finforge with other coefficients) or out-of-family (12 distributed segments, "
                   "the Munk term, other damping and moduli) [default: in-family]");

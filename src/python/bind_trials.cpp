@@ -189,9 +189,10 @@ void bind_trials(py::module_& parent) {
       [](const py::object& designs, const py::object& out, int replicates, std::uint64_t seed,
          double distance_m, double settle_s, double sd_cm_s, int threads, bool blind,
          const py::object& database, const py::object& printer, const std::vector<std::string>& resins,
-         double tank_length_m) {
+         double tank_length_m, bool converged) {
         TrialPlanDef def;
         def.tank_length_m = tank_length_m;
+        def.converged = converged;
         def.replicates = replicates;
         def.seed = seed;
         def.distance_m = distance_m;
@@ -205,14 +206,16 @@ void bind_trials(py::module_& parent) {
       py::arg("distance_m") = 1.0, py::arg("settle_s") = 20.0, py::arg("sd_cm_s") = 0.3,
       py::arg("threads") = 0, py::arg("blind") = true, py::arg("database") = py::none(),
       py::arg("printer") = py::none(), py::arg("resins") = std::vector<std::string>{},
-      py::arg("tank_length_m") = 0.0,
+      py::arg("tank_length_m") = 0.0, py::arg("converged") = false,
       R"(A randomised complete block trial plan (the CLI's `finforge trials plan`), written to `out`.
 
 designs: a list of design files or Designs (bound to materials), or a dict name -> design.
 replicates: trials per fin (blocks, 1 .. 100; the paper: 5); seed: the order within blocks;
 distance_m: the timed distance; settle_s: swimming before timing; sd_cm_s: the assumed trial-to-trial
 sd for the power check; tank_length_m: the tank's length (0: not checked), every fin's settling swim,
-timed distance and body must fit. blind: the operator's sheet shows fin codes only (key.html holds the
+timed distance and body must fit. converged: predict each fin on its own converged chain (distributed
+forces, 3, 6, 12, ... segments until its speed settles within 1 %, up to 48) instead of its design's N.
+blind: the operator's sheet shows fin codes only (key.html holds the
 key); False: the open sheet. Returns plan.json's contents as a dict (fins with predicted speeds, trials),
 plus warnings.)");
   bind_next(m);

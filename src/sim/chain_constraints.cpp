@@ -2,8 +2,7 @@
 
 #include <Eigen/LU>
 #include <algorithm>
-
-#include "core/error.h"
+#include <stdexcept>
 
 namespace finforge {
 namespace {

@@ -16,6 +16,7 @@
 #include "optim/experiment_design.h"
 #include "sim/calibration.h"
 #include "sim/design_io.h"
+#include "trials/tank_resolution.h"
 
 namespace finforge {
 namespace {
@@ -112,7 +113,9 @@ NextChoice choose_next_fins(const MaterialDatabase& db, const FinDesign& calibra
   TrialPlanDef tank;
   tank.settle_s = o.settle_s;
   std::vector<FinDesign> designs;
-  for (auto& c : candidates) designs.push_back(c.design = timed_as_in_the_tank(c.design, tank));
+  for (auto& c : candidates) designs.push_back(timed_as_in_the_tank(c.design, tank));
+  if (o.converged) designs = converged_for_the_tank(std::move(designs), pool, o.interrupt);
+  for (std::size_t i = 0; i < candidates.size(); ++i) candidates[i].design = designs[i];
   const std::vector<SpeedInterval> intervals =
       predict_speed_intervals(db, designs, pool, o.interrupt, o.progress);
   for (std::size_t i = 0; i < candidates.size(); ++i) candidates[i].interval = intervals[i];

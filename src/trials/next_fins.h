@@ -37,6 +37,8 @@ struct NextOptions {
   // The tank's settle, s: every candidate is predicted over the stopwatch's window (trial_plan.h:
   // timed_as_in_the_tank), as the plan written for the picks will be.
   double settle_s = TrialPlanDef{}.settle_s;
+  bool converged = false;  // each candidate on its converged chain (tank_resolution.h), as a converged plan
+
   const std::function<void()>* interrupt = nullptr;  // every simulation's (Python's Ctrl-C); not owned
   const BatchProgress* progress = nullptr;           // after each of the candidates' simulations; not owned
 };

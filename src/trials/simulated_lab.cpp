@@ -8,8 +8,10 @@
 #include "core/thread_pool.h"
 #include "materials/material_match.h"
 #include "sim/batch.h"
+#include "sim/design_fields.h"
 #include "trials/calibration_fit.h"
 #include "trials/next_fins.h"
+#include "trials/tank_resolution.h"
 
 namespace finforge {
 namespace {
@@ -39,6 +41,12 @@ struct Lab {
     if (!as_drawn)
       t.fin.thickness_m +=
           p.thickness_error_min_m + u(rng) * (p.thickness_error_max_m - p.thickness_error_min_m);
+    // The truth is the robot, not the model: the coefficients a design carries from the lab's last
+    // calibration are estimates and must not reach it (a fitted fin force scale of 8.45 times the truth's
+    // own 1.25 was a robot no design file may describe, and a truth that moved with the fit).
+    const FinDesign nominal;
+    for (const DesignField& f : design_fields())
+      if ((f.flags & kFieldCalibratable) != 0 && f.value != nullptr) f.value(t) = f.get(nominal);
     t.body.surge_drag_coefficient = o.truth.surge_drag_coefficient;
     t.water.fin_added_mass_coefficient *= o.truth.fin_force_scale;
     t.body.yaw_drag_coefficient_n_m_s2 *= o.truth.yaw_drag_scale;
@@ -106,6 +114,7 @@ LabResult run_simulated_lab(const LabOptions& o, const MaterialDatabase& db) {
   Lab lab{o, db, std::mt19937_64(o.seed), ThreadPool(resolve_thread_count(o.threads)), {}, {}, 0};
   std::vector<FinDesign> six;
   for (const auto& code : kSixFins) six.push_back(paper_fin(db, code));
+  if (o.converged) six = converged_for_the_tank(std::move(six), lab.pool);
   lab.measure(six, kSixFins);
   NextOptions next;
   next.fins = o.fins_per_round;
@@ -113,6 +122,7 @@ LabResult run_simulated_lab(const LabOptions& o, const MaterialDatabase& db) {
   next.replicates = o.replicates;
   next.random = o.random;
   next.threads = o.threads;
+  next.converged = o.converged;
   LabResult result;
   for (int round = 0; round <= o.rounds; ++round) {
     Calibration c;

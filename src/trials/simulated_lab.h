@@ -46,6 +46,7 @@ struct LabOptions {
   std::uint64_t seed = 1;  // the lab's draws (prints, noise, random picks)
   int threads = 0;
   std::string coefficients = "auto";  // what each round's calibration may fit (calibration_fit.h)
+  bool converged = false;  // the model predicts every fin on its converged chain (tank_resolution.h)
   // Called after each round with the round (0 ..) and the true robot's runs so far: a lab takes a minute or
   // more, and says how far it is. Not owned; nullptr: silent.
   const std::function<void(int round, long simulations)>* on_round = nullptr;

@@ -15,6 +15,7 @@
 #include "materials/speed_interval.h"
 #include "sim/design_io.h"
 #include "sim/simulation.h"
+#include "trials/tank_resolution.h"
 #include "trials/trial_part.h"
 #include "trials/trial_statistics.h"
 
@@ -144,11 +145,18 @@ TrialPlan make_trial_plan(const std::vector<std::string>& files, const TrialPlan
   if (files.empty()) throw InputError("designs: none given (expected at least one design file)");
   TrialPlan plan;
   plan.def = def;
+  std::vector<FinDesign> designs;
+  for (const std::string& f : files) designs.push_back(timed_as_in_the_tank(read_design_file(f, &db), def));
+  if (def.converged) {
+    ThreadPool pool(resolve_thread_count(def.threads));
+    designs = converged_for_the_tank(std::move(designs), pool, def.interrupt);
+  }
   std::set<std::string> ids;
-  for (const std::string& f : files) {
+  for (std::size_t k = 0; k < files.size(); ++k) {
+    const std::string& f = files[k];
     PlannedFin fin;
     fin.design_file = f;
-    fin.design = timed_as_in_the_tank(read_design_file(f, &db), def);
+    fin.design = designs[k];
     std::string id = std::filesystem::path(f).stem().string();
     // The fin's name goes into the sheet, the key, the figures and file names: a plain name only.
     check_plain_name(id, "designs: " + clip_for_message(f) + ": the fin's name");
@@ -217,6 +225,7 @@ nlohmann::json plan_to_json(const TrialPlan& p) {
   j["predicted_speed"] = "mean speed over whole tail-beat cycles from the settle on (the timed window), cm/s";
   j["fins"] = nlohmann::json::array();
   if (p.def.blind) j["blind"] = true;  // absent: the open plans of before, unchanged
+  if (p.def.converged) j["converged"] = true;
   for (const auto& f : p.fins) {
     j["fins"].push_back({{"fin", f.id},
                          {"design_file", f.design_file},
@@ -241,6 +250,26 @@ nlohmann::json plan_to_json(const TrialPlan& p) {
   return j;
 }
 
+namespace {
+
+// The plan's settings; absent keys keep the defaults (an absent "blind": the open plans of before).
+void read_plan_def(JsonObjectReader& r, TrialPlanDef& def) {
+  r.integer("replicates", def.replicates);
+  long long seed = 1;
+  r.integer("seed", seed);
+  def.seed = static_cast<std::uint64_t>(seed);
+  r.number("distance_m", def.distance_m);
+  r.number("settle_s", def.settle_s);
+  r.number("assumed_sd_cm_s", def.assumed_sd_m_s, 0.01);
+  r.number("tank_length_m", def.tank_length_m);
+  r.string("tab", def.tab);
+  def.blind = false;
+  r.boolean("blind", def.blind);
+  r.boolean("converged", def.converged);
+}
+
+}  // namespace
+
 TrialPlan plan_from_json(const nlohmann::json& doc, const std::string& source,
                          const MaterialCatalogue* catalogue) {
   TrialPlan p;
@@ -251,17 +280,7 @@ TrialPlan plan_from_json(const nlohmann::json& doc, const std::string& source,
     throw InputError(r.field("format") + ": '" + text +
                      "' is not a trial plan (expected finforge-trial-plan-1)");
   for (const char* ignored : {"finforge_version", "design", "predicted_speed"}) r.string(ignored, text);
-  r.integer("replicates", p.def.replicates);
-  long long seed = 1;
-  r.integer("seed", seed);
-  p.def.seed = static_cast<std::uint64_t>(seed);
-  r.number("distance_m", p.def.distance_m);
-  r.number("settle_s", p.def.settle_s);
-  r.number("assumed_sd_cm_s", p.def.assumed_sd_m_s, 0.01);
-  r.number("tank_length_m", p.def.tank_length_m);
-  r.string("tab", p.def.tab);
-  p.def.blind = false;
-  r.boolean("blind", p.def.blind);
+  read_plan_def(r, p.def);
   const nlohmann::json* fins = r.child("fins");
   const nlohmann::json* trials = r.child("trials");
   if (fins == nullptr || !fins->is_array() || fins->empty())

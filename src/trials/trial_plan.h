@@ -31,6 +31,10 @@ struct TrialPlanDef {
   // The tab the fins are printed with ("10 x 3 mm, RGD835, holes 2x2mm@10mm"), when the planner knows it
   // (the pipeline does); shown in the key.
   std::string tab;
+  // Each fin predicted on its converged chain (tank_resolution.h: distributed forces, the chain step,
+  // N doubled until the speed settles within 1 %) instead of as its design file says. Saved in plan.json
+  // ("converged": true) only when set.
+  bool converged = false;
   // Passed to every simulation (SimulationOptions::interrupt): Python's Ctrl-C. Not owned, not saved.
   const std::function<void()>* interrupt = nullptr;
 };

@@ -42,6 +42,9 @@ TEST(Battery, RunAndEvolveLeaveAUsersFolderAlone) {
   const auto evolve =
       run_finforge("evolve " + kExamples + "/quick.json --quiet --out " + (dir / "mine").string());
   EXPECT_ONE_LINE_ERROR(evolve, "holds files finforge did not write");
+  // trials lab takes its folder before the labs run (minutes), not after them: one line, no progress.
+  const auto lab = run_finforge("trials lab --labs 1 --rounds 0 --out " + (dir / "mine").string());
+  EXPECT_ONE_LINE_ERROR(lab, "holds files finforge did not write");
   EXPECT_EQ(read_text(dir / "mine" / "report.html"), "my report");
   EXPECT_EQ(read_text(dir / "mine" / "trials" / "plan.csv"), "my sheet");
   EXPECT_EQ(read_text(dir / "mine" / "history.csv"), "my history");

@@ -75,6 +75,14 @@ def test_a_short_tank_is_refused_as_by_the_cli(scratch):
     assert not (scratch / "short" / "plan.json").exists()
 
 
+def test_a_converged_plan_equals_the_clis(scratch):
+    cli("trials", "plan", *SIX, "--converged", "--out", scratch / "cli")
+    p = finforge.trials.plan(SIX, out=scratch / "py", converged=True)
+    assert (scratch / "py" / "plan.json").read_bytes() == (scratch / "cli" / "plan.json").read_bytes()
+    assert p["converged"] is True
+    assert all(f["design"]["fin"]["segments"] >= 12 for f in p["fins"])
+
+
 def test_two_days_analysed_together_equal_the_cli(scratch):
     plan = EXAMPLES / "trials" / "paper_six_fins" / "plan"
     args = [plan / "plan.json", plan / "measured.csv", plan / "plan.json", plan / "measured_day2.csv"]
