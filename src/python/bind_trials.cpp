@@ -129,7 +129,7 @@ void bind_next(py::module_& m) {
       [](const py::object& calibrated, const py::object& out, int fins,
          const std::vector<std::string>& resins, const std::vector<double>& thicknesses_mm, int replicates,
          double sd_cm_s, bool random, std::uint64_t seed, int threads, const py::object& progress,
-         const py::object& database, const py::object& printer) {
+         const py::object& database, const py::object& printer, bool converged) {
         const std::shared_ptr<const MaterialDatabase> database_ptr = load_database(database, printer);
         const MaterialDatabase& db = *database_ptr;
         const FinDesign model = to_design(calibrated, "calibrated", &db);
@@ -145,8 +145,10 @@ void bind_next(py::module_& m) {
         o.random = random;
         o.seed = random ? round_seed(seed, model) : seed;
         o.threads = threads;
+        o.converged = converged;
         const std::string dir = to_path(out, "out");
         TrialPlanDef def;
+        def.converged = converged;
         def.replicates = replicates;
         def.seed = seed;
         def.assumed_sd_m_s = sd_cm_s / 100.0;
@@ -170,13 +172,14 @@ void bind_next(py::module_& m) {
       py::arg("resins") = std::vector<std::string>{}, py::arg("thicknesses_mm") = std::vector<double>{},
       py::arg("replicates") = 5, py::arg("sd_cm_s") = 0.3, py::arg("random") = false, py::arg("seed") = 1,
       py::arg("threads") = 0, py::arg("progress") = py::none(), py::arg("database") = py::none(),
-      py::arg("printer") = py::none(),
+      py::arg("printer") = py::none(), py::arg("converged") = false,
       R"(Which fins to print next (the CLI's `finforge trials next`): the predicted optimum, then greedy
 D-optimal picks on the calibrated coefficients, from every material of the resin pair (default: the
 calibrated fin's and the tab's) at each thickness (default 1, 1.5, 2 mm). Writes the picks' designs,
 next.json and a blind plan into `out`; returns next.json's contents (every candidate's predicted speed
 with its 95 % interval, sensitivity and pick). progress: called on this thread as the candidates'
-simulations go, with {"done": ..., "total": ...}; raise in it to stop.)");
+simulations go, with {"done": ..., "total": ...}; raise in it to stop. converged: every candidate on its
+own converged chain, as `trials plan`'s.)");
 }
 
 }  // namespace

@@ -124,3 +124,10 @@ def test_next_equals_the_cli_and_calibration_reports_its_uncertainty(scratch):
     r = finforge.simulate(calibrated)
     assert r["steady_speed_95_cm_s"]["low"] < r["steady_speed_cm_s"] < r["steady_speed_95_cm_s"]["high"]
     assert r == cli_json("simulate", calibrated, "--json")
+    # On converged chains too, the same bytes as the CLI's.
+    cli("trials", "next", calibrated, "--fins", "2", "--converged", "--out", scratch / "cli_converged")
+    finforge.trials.next(calibrated, out=scratch / "py_converged", fins=2, converged=True)
+    assert (scratch / "py_converged" / "next.json").read_bytes() == (
+        scratch / "cli_converged" / "next.json").read_bytes()
+    plan = json.loads((scratch / "py_converged" / "plan.json").read_text())
+    assert plan["converged"] is True
