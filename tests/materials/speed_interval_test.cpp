@@ -80,12 +80,18 @@ TEST(SpeedIntervalSources, AVoxelFinSpreadsItsResinsAndItsBlendLawEachAlone) {
   EXPECT_GT(s.high_cm_s - s.low_cm_s, 0.0);
 }
 
-TEST(SpeedIntervalSources, AUniformBoundFinKeepsItsOneSourceAndItsJson) {
-  const MaterialDatabase& db = default_material_database();
-  ThreadPool pool(2);
+// The paper fin bound to FLX9895-DM, simulated 6 s.
+FinDesign bound_fin(const MaterialDatabase& db) {
   FinDesign d;
   d.simulation.duration_s = 6.0;
   d.fin.material = db.fin_material("FLX9895-DM", "test");
+  return d;
+}
+
+TEST(SpeedIntervalSources, AUniformBoundFinKeepsItsOneSourceAndItsJson) {
+  const MaterialDatabase& db = default_material_database();
+  ThreadPool pool(2);
+  FinDesign d = bound_fin(db);
   const SpeedInterval s = predict_speed_interval(db, d, pool);
   EXPECT_FALSE(s.per_source);
   EXPECT_EQ(s.simulations, 5);
@@ -101,9 +107,7 @@ TEST(SpeedIntervalSources, AUniformBoundFinKeepsItsOneSourceAndItsJson) {
 TEST(SpeedIntervalSources, ACoefficientAtItsRangesEndGetsAOneSidedDerivative) {
   const MaterialDatabase& db = default_material_database();
   ThreadPool pool(2);
-  FinDesign d;
-  d.simulation.duration_s = 6.0;
-  d.fin.material = db.fin_material("FLX9895-DM", "test");
+  FinDesign d = bound_fin(db);
   d.water.fin_added_mass_coefficient = 9.8;
   CalibrationDef c;
   c.coefficients = {"fin_added_mass_coefficient"};
