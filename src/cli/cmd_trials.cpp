@@ -36,10 +36,10 @@ struct TrialsArgs {
   DatabaseFlags database;  // plan, analyze, next, lab
   bool open = false;
   // next
-  std::string calibrated_file, thicknesses;
-  std::vector<std::string> candidate_files;
+  std::string calibrated_file, thicknesses, frequencies, criterion = "prediction";
+  std::vector<std::string> candidate_files, measured_plans;
   int fins = 3;
-  bool random = false;
+  bool random = false, replicate = false;
   // lab
   int labs = 1, rounds = 2;
   std::string arms = "both", truth = "in-family", lab_coefficients = "auto";
@@ -134,11 +134,23 @@ NextOptions next_options(const TrialsArgs& a) {
   o.replicates = parse_integer(a.replicates, "--replicates");
   o.trial_sd_cm_s = parse_quantity(a.sd, Dimension::kSpeed, "--sd") * 100.0;
   if (!(o.trial_sd_cm_s > 0)) throw InputError("--sd: " + a.sd + " is not positive (expected > 0)");
+  for (const auto& f : split_list(a.frequencies))
+    o.frequencies_hz.push_back(parse_quantity(f, Dimension::kFrequency, "--frequencies"));
+  o.criterion = parse_next_criterion(a.criterion, "--criterion");
+  o.replicate = a.replicate;
   o.random = a.random;
   o.seed = static_cast<std::uint64_t>(parse_integer(a.seed, "--seed"));
   o.threads = a.threads;
   o.converged = a.converged;
   return o;
+}
+
+// The designs of the plans swum already (trials plan's or trials next's plan.json).
+std::vector<FinDesign> measured_designs(const std::vector<std::string>& plans, const MaterialDatabase& db) {
+  std::vector<FinDesign> out;
+  for (const std::string& f : plans)
+    for (const PlannedFin& fin : plan_from_json(read_json_file(f), f, &db).fins) out.push_back(fin.design);
+  return out;
 }
 
 int run_next(const TrialsArgs& a) {
@@ -150,6 +162,7 @@ int run_next(const TrialsArgs& a) {
     throw InputError(a.calibrated_file +
                      ": calibration: missing (expected the calibrated.json of trials analyze)");
   NextOptions o = next_options(a);
+  o.measured = measured_designs(a.measured_plans, db);
   const std::uint64_t plan_seed = o.seed;
   if (o.random) o.seed = round_seed(o.seed, calibrated);  // another draw each round, from one --seed
   std::vector<NextCandidate> candidates;
@@ -203,8 +216,10 @@ std::string interval_text(double value, double low, double high) {
 void print_lab(const std::string& arm, std::uint64_t seed, const LabResult& r) {
   for (std::size_t i = 0; i < r.rounds.size(); ++i) {
     const LabRound& x = r.rounds[i];
+    // The header's 22 columns, or the name and a space when longer (a candidate at a given frequency).
+    const int name_width = std::max<int>(22, static_cast<int>(x.best.size()) + 1);
     std::cout << std::left << std::setw(8) << arm << std::setw(6) << seed << std::setw(7) << i << std::setw(6)
-              << x.fins_measured << std::setw(22) << x.best << std::fixed << std::setprecision(2)
+              << x.fins_measured << std::setw(name_width) << x.best << std::fixed << std::setprecision(2)
               << std::setw(26) << interval_text(x.predicted_cm_s, x.low_cm_s, x.high_cm_s) << std::setw(8)
               << x.true_cm_s << std::setw(8) << 100 * x.error_fraction() << std::setw(7) << x.true_print_cm_s
               << std::setw(8) << (x.covers() ? "yes" : "NO");
@@ -242,6 +257,9 @@ LabOptions lab_options(const TrialsArgs& a) {
   o.replicates = parse_integer(a.replicates, "--replicates");
   o.threads = a.threads;
   o.converged = a.converged;
+  o.criterion = parse_next_criterion(a.criterion, "--criterion");
+  for (const auto& f : split_list(a.frequencies))
+    o.frequencies_hz.push_back(parse_quantity(f, Dimension::kFrequency, "--frequencies"));
   return o;
 }
 
@@ -313,6 +331,70 @@ int run_lab(const TrialsArgs& a) {
   return 0;
 }
 
+constexpr const char* kFrequenciesHelp =
+    "trials next's candidates at each servo frequency, e.g. 0.8Hz,1Hz,1.5Hz [default: the calibrated gait]";
+constexpr const char* kCriterionHelp =
+    "trials next's: prediction (every candidate's relative prediction variance) or d-optimal (the "
+    "coefficients' log det) [default: prediction]";
+constexpr const char* kConvergedHelp =
+    "predict each fin on its converged chain (distributed forces, segments doubled until its speed "
+    "settles within 1 %, up to 48) instead of its design file's";
+
+void register_next(CLI::App& c, const std::shared_ptr<TrialsArgs>& a, int& status) {
+  CLI::App* next = c.add_subcommand("next",
+                                    "Which fins to print next: the predicted optimum, then those that most "
+                                    "lower the uncertainty of every candidate's prediction.");
+  next->add_option("calibrated", a->calibrated_file, "the calibrated.json of trials analyze")->required();
+  next->add_option("--fins", a->fins, "how many fins to pick, 1 .. 50 [default: 3]");
+  next->add_option(
+      "--candidates", a->candidate_files,
+      "design files to choose from [default: every material of the resin pair at each thickness]");
+  next->add_option("--thicknesses", a->thicknesses,
+                   "candidate thicknesses, e.g. 1mm,1.5mm,2mm [default: those]");
+  next->add_option("--replicates", a->replicates, "trials per picked fin [default: 5]");
+  next->add_option("--sd", a->sd, "assumed trial-to-trial sd [default: 0.3cm/s]");
+  next->add_option("--frequencies", a->frequencies, kFrequenciesHelp);
+  next->add_option("--criterion", a->criterion, kCriterionHelp);
+  next->add_option("--measured", a->measured_plans,
+                   "plan.json files of the fins swum already: they are not picked again");
+  next->add_flag("--replicate", a->replicate, "measured fins may be picked again (replication)");
+  next->add_flag("--random", a->random, "pick at random instead (a baseline)");
+  next->add_option("--seed", a->seed, "seed of the plan's order (and of --random) [default: 1]");
+  next->add_flag("--open", a->open, "the open sheet instead of the blind one");
+  next->add_option("--out", a->out, "output folder [default: trials]");
+  next->add_option("--threads", a->threads, "worker threads [default: all cores]");
+  next->add_flag("--quiet", a->quiet, "no progress lines on stderr");
+  next->add_flag("--converged", a->converged, kConvergedHelp);
+  add_database_flags(*next, a->database);
+  next->callback([a, &status] { status = guarded([&] { return run_next(*a); }); });
+}
+
+void register_lab(CLI::App& c, const std::shared_ptr<TrialsArgs>& a, int& status) {
+  CLI::App* lab = c.add_subcommand("lab",
+                                   "A simulated lab: a hidden true robot, the six paper fins, then rounds "
+                                   "of trials next (or random picks).");
+  lab->add_option("--labs", a->labs, "labs (seeds SEED, SEED + 1, ...), 1 .. 1000 [default: 1]");
+  lab->add_option("--rounds", a->rounds, "trials next rounds after the six fins, 0 .. 5 [default: 2]");
+  lab->add_option("--fins", a->fins, "fins per round, 1 .. 10 [default: 3]");
+  lab->add_option("--replicates", a->replicates, "trials per fin [default: 5]");
+  lab->add_option("--arms", a->arms, "next, random or both (the same seeds) [default: both]");
+  lab->add_flag("--quiet", a->quiet, "no progress lines on stderr");
+  lab->add_flag("--converged", a->converged,
+                "the model predicts every fin on its converged chain (as plan's)");
+  lab->add_option("--truth", a->truth,
+                  "in-family (finforge with other coefficients) or out-of-family (12 distributed segments, "
+                  "the Munk term, other damping and moduli) [default: in-family]");
+  lab->add_option("--coefficients", a->lab_coefficients,
+                  "what each round fits: auto, auto+fin, drag+damping, ... [default: auto]");
+  lab->add_option("--criterion", a->criterion, kCriterionHelp);
+  lab->add_option("--frequencies", a->frequencies, kFrequenciesHelp);
+  lab->add_option("--seed", a->seed, "first lab's seed [default: 1]");
+  lab->add_option("--out", a->out, "folder for lab.json [default: none]");
+  lab->add_option("--threads", a->threads, "worker threads [default: all cores]");
+  add_database_flags(*lab, a->database);
+  lab->callback([a, &status] { status = guarded([&] { return run_lab(*a); }); });
+}
+
 }  // namespace
 
 void register_trials(CLI::App& app, int& status) {
@@ -335,56 +417,12 @@ void register_trials(CLI::App& app, int& status) {
   plan->add_option("--threads", a->threads, "worker threads [default: all cores]");
   plan->add_flag("--open", a->open,
                  "the open sheet (fin names and predictions on it), for pilots; default: blind, by code");
-  const char* converged_help =
-      "predict each fin on its converged chain (distributed forces, segments doubled until its speed "
-      "settles within 1 %, up to 48) instead of its design file's";
-  plan->add_flag("--converged", a->converged, converged_help);
+  plan->add_flag("--converged", a->converged, kConvergedHelp);
   add_database_flags(*plan, a->database);
   plan->callback([a, &status] { status = guarded([&] { return run_plan(*a); }); });
 
-  CLI::App* next = c->add_subcommand("next",
-                                     "Which fins to print next: the predicted optimum, then those that most "
-                                     "shrink the calibration's uncertainty.");
-  next->add_option("calibrated", a->calibrated_file, "the calibrated.json of trials analyze")->required();
-  next->add_option("--fins", a->fins, "how many fins to pick, 1 .. 50 [default: 3]");
-  next->add_option(
-      "--candidates", a->candidate_files,
-      "design files to choose from [default: every material of the resin pair at each thickness]");
-  next->add_option("--thicknesses", a->thicknesses,
-                   "candidate thicknesses, e.g. 1mm,1.5mm,2mm [default: those]");
-  next->add_option("--replicates", a->replicates, "trials per picked fin [default: 5]");
-  next->add_option("--sd", a->sd, "assumed trial-to-trial sd [default: 0.3cm/s]");
-  next->add_flag("--random", a->random, "pick at random instead (a baseline)");
-  next->add_option("--seed", a->seed, "seed of the plan's order (and of --random) [default: 1]");
-  next->add_flag("--open", a->open, "the open sheet instead of the blind one");
-  next->add_option("--out", a->out, "output folder [default: trials]");
-  next->add_option("--threads", a->threads, "worker threads [default: all cores]");
-  next->add_flag("--quiet", a->quiet, "no progress lines on stderr");
-  next->add_flag("--converged", a->converged, converged_help);
-  add_database_flags(*next, a->database);
-  next->callback([a, &status] { status = guarded([&] { return run_next(*a); }); });
-
-  CLI::App* lab = c->add_subcommand("lab",
-                                    "A simulated lab: a hidden true robot, the six paper fins, then rounds "
-                                    "of trials next (or random picks).");
-  lab->add_option("--labs", a->labs, "labs (seeds SEED, SEED + 1, ...), 1 .. 1000 [default: 1]");
-  lab->add_option("--rounds", a->rounds, "trials next rounds after the six fins, 0 .. 5 [default: 2]");
-  lab->add_option("--fins", a->fins, "fins per round, 1 .. 10 [default: 3]");
-  lab->add_option("--replicates", a->replicates, "trials per fin [default: 5]");
-  lab->add_option("--arms", a->arms, "next, random or both (the same seeds) [default: both]");
-  lab->add_flag("--quiet", a->quiet, "no progress lines on stderr");
-  lab->add_flag("--converged", a->converged,
-                "the model predicts every fin on its converged chain (as plan's)");
-  lab->add_option("--truth", a->truth,
-                  "in-family (finforge with other coefficients) or out-of-family (12 distributed segments, "
-                  "the Munk term, other damping and moduli) [default: in-family]");
-  lab->add_option("--coefficients", a->lab_coefficients,
-                  "what each round fits: auto, auto+fin, drag+damping, ... [default: auto]");
-  lab->add_option("--seed", a->seed, "first lab's seed [default: 1]");
-  lab->add_option("--out", a->out, "folder for lab.json [default: none]");
-  lab->add_option("--threads", a->threads, "worker threads [default: all cores]");
-  add_database_flags(*lab, a->database);
-  lab->callback([a, &status] { status = guarded([&] { return run_lab(*a); }); });
+  register_next(*c, a, status);
+  register_lab(*c, a, status);
 
   CLI::App* power =
       c->add_subcommand("power", "Trials per fin to detect a speed difference (t test, power 0.8).");

@@ -1,5 +1,6 @@
 // `finforge trials analyze` and `trials import-track`: what comes back from the tank.
 #include <filesystem>
+#include <functional>
 #include <iomanip>
 #include <iostream>
 #include <memory>
@@ -10,6 +11,7 @@
 #include "core/files.h"
 #include "core/json_reader.h"
 #include "core/output_lock.h"
+#include "core/progress.h"
 #include "core/units.h"
 #include "trials/track.h"
 #include "trials/trial_analysis.h"
@@ -21,7 +23,7 @@ struct MeasuredArgs {
   std::vector<std::string> analyze_inputs;  // PLAN SHEET [PLAN SHEET ...]
   std::string analysis_out;
   DatabaseFlags database;
-  bool no_calibration = false, fit_thrust = false;
+  bool no_calibration = false, fit_thrust = false, quiet = false;
   std::string coefficients = "drag";
   int threads = 0;
   std::string track_file, length_unit, fps, track_settle = "0s", track_out;
@@ -105,11 +107,15 @@ int run_analyze(const MeasuredArgs& a) {
                      " (expected one of the two)");
   options.coefficients = a.coefficients;
   options.threads = a.threads;
-  const TrialAnalysis analysis = analyze_sessions(sessions, options);
   const std::string out =
       a.analysis_out.empty()
           ? (std::filesystem::path(a.analyze_inputs[0]).parent_path() / "analysis").string()
           : a.analysis_out;
+  // stderr: stdout keeps the analysis. A calibration is a few fits of seconds each.
+  ProgressMeter meter("analyze: calibration", "fits", stderr_progress_sink());
+  const std::function<void(std::size_t, std::size_t)> progress = std::ref(meter);
+  if (!a.quiet) options.progress = &progress;
+  const TrialAnalysis analysis = analyze_sessions(sessions, options);
   const OutputFolderLock lock(out, "--out");
   write_trial_analysis(analysis, out);
   if (!analysis.missing_trials.empty()) {
@@ -210,6 +216,7 @@ void register_trials_measured(CLI::App& c, int& status) {
       "auto (the smaller AICc of drag and drag+thrust) or auto+fin (also the fin's damping and modulus) "
       "[default: drag]");
   analyze->add_option("--threads", a->threads, "worker threads [default: all cores]");
+  analyze->add_flag("--quiet", a->quiet, "no progress lines on stderr");
   add_database_flags(*analyze, a->database);
   analyze->callback([a, &status] { status = guarded([&] { return run_analyze(*a); }); });
 }

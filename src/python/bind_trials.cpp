@@ -95,7 +95,7 @@ std::vector<std::string> paths(const py::object& o, const std::string& field) {
 }
 
 py::dict analyze(const py::object& plan_object, const py::object& sheet_object, const py::object& out_object,
-                 const AnalysisOptions& options, const MaterialDatabase& db) {
+                 const AnalysisOptions& options, const MaterialDatabase& db, const py::object& progress) {
   const std::vector<std::string> plans = paths(plan_object, "plan"), sheets = paths(sheet_object, "sheet");
   if (plans.size() != sheets.size() || plans.empty())
     throw InputError("sheet: " + std::to_string(sheets.size()) + " sheets for " +
@@ -111,15 +111,88 @@ py::dict analyze(const py::object& plan_object, const py::object& sheet_object, 
                                                : to_path(out_object, "out");
   const OutputFolderLock lock(out, "out");
   TrialAnalysis a;
-  run_interruptible([&](const std::function<void()>& interrupt) {  // Ctrl-C stops the fit
-    AnalysisOptions with_interrupt = options;
-    with_interrupt.interrupt = &interrupt;
-    a = analyze_sessions(sessions, with_interrupt);
-    write_trial_analysis(a, out);
-  });
+  ProgressRelay relay(progress);
+  run_interruptible(
+      [&](const std::function<void()>& interrupt) {  // Ctrl-C stops the fit
+        AnalysisOptions with_interrupt = options;
+        with_interrupt.interrupt = &interrupt;
+        with_interrupt.progress = relay.hook();
+        a = analyze_sessions(sessions, with_interrupt);
+        write_trial_analysis(a, out);
+      },
+      relay.poll());
   py::dict d = from_json(analysis_to_json(a));
   d["out"] = out;
   return d;
+}
+
+// trials.next's keywords, each as the CLI's flag.
+struct PythonNextArgs {
+  int fins;
+  std::vector<std::string> resins;
+  std::vector<double> thicknesses_mm, frequencies_hz;
+  int replicates;
+  double sd_cm_s;
+  bool random;
+  std::uint64_t seed;
+  int threads;
+  bool converged;
+  std::string criterion;
+  bool replicate;
+};
+
+NextOptions python_next_options(const PythonNextArgs& a, const py::object& measured, const FinDesign& model,
+                                const MaterialDatabase& db) {
+  NextOptions o;
+  o.fins = a.fins;
+  o.resins = a.resins;
+  for (const double t : a.thicknesses_mm) o.thicknesses_m.push_back(t * 1e-3);
+  o.frequencies_hz = a.frequencies_hz;
+  o.criterion = parse_next_criterion(a.criterion, "criterion");
+  o.replicate = a.replicate;
+  if (!measured.is_none())
+    for (const std::string& f : paths(measured, "measured"))
+      for (const PlannedFin& fin : plan_from_json(read_json_file(f), f, &db).fins)
+        o.measured.push_back(fin.design);
+  o.replicates = a.replicates;
+  o.trial_sd_cm_s = a.sd_cm_s;
+  o.random = a.random;
+  o.seed = a.random ? round_seed(a.seed, model) : a.seed;
+  o.threads = a.threads;
+  o.converged = a.converged;
+  return o;
+}
+
+py::dict next_fins(const py::object& calibrated, const py::object& out, const PythonNextArgs& a,
+                   const py::object& measured, const py::object& progress, const py::object& database,
+                   const py::object& printer) {
+  const std::shared_ptr<const MaterialDatabase> database_ptr = load_database(database, printer);
+  const MaterialDatabase& db = *database_ptr;
+  const FinDesign model = to_design(calibrated, "calibrated", &db);
+  if (!model.calibration)
+    throw InputError("calibrated: calibration: missing (expected the calibrated.json of trials analyze)");
+  const NextOptions o = python_next_options(a, measured, model, db);
+  const std::string dir = to_path(out, "out");
+  TrialPlanDef def;
+  def.converged = a.converged;
+  def.replicates = a.replicates;
+  def.seed = a.seed;
+  def.assumed_sd_m_s = a.sd_cm_s / 100.0;
+  def.threads = a.threads;
+  validate(def);
+  const OutputFolderLock lock(dir, "out");
+  ProgressRelay relay(progress);
+  run_interruptible(
+      [&](const std::function<void()>& interrupt) {  // Ctrl-C stops the predictions
+        NextOptions with_interrupt = o;
+        with_interrupt.interrupt = &interrupt;
+        with_interrupt.progress = relay.hook();
+        write_next_fins(
+            choose_next_fins(db, model, printable_candidates(db, model, with_interrupt), with_interrupt), def,
+            db, dir);
+      },
+      relay.poll());
+  return from_json(read_json_file((fs::path(dir) / "next.json").string()));
 }
 
 // trials.next, kept apart for its many options.
@@ -129,57 +202,29 @@ void bind_next(py::module_& m) {
       [](const py::object& calibrated, const py::object& out, int fins,
          const std::vector<std::string>& resins, const std::vector<double>& thicknesses_mm, int replicates,
          double sd_cm_s, bool random, std::uint64_t seed, int threads, const py::object& progress,
-         const py::object& database, const py::object& printer, bool converged) {
-        const std::shared_ptr<const MaterialDatabase> database_ptr = load_database(database, printer);
-        const MaterialDatabase& db = *database_ptr;
-        const FinDesign model = to_design(calibrated, "calibrated", &db);
-        if (!model.calibration)
-          throw InputError(
-              "calibrated: calibration: missing (expected the calibrated.json of trials analyze)");
-        NextOptions o;
-        o.fins = fins;
-        o.resins = resins;
-        for (const double t : thicknesses_mm) o.thicknesses_m.push_back(t * 1e-3);
-        o.replicates = replicates;
-        o.trial_sd_cm_s = sd_cm_s;
-        o.random = random;
-        o.seed = random ? round_seed(seed, model) : seed;
-        o.threads = threads;
-        o.converged = converged;
-        const std::string dir = to_path(out, "out");
-        TrialPlanDef def;
-        def.converged = converged;
-        def.replicates = replicates;
-        def.seed = seed;
-        def.assumed_sd_m_s = sd_cm_s / 100.0;
-        def.threads = threads;
-        validate(def);
-        const OutputFolderLock lock(dir, "out");
-        ProgressRelay relay(progress);
-        run_interruptible(
-            [&](const std::function<void()>& interrupt) {  // Ctrl-C stops the predictions
-              NextOptions with_interrupt = o;
-              with_interrupt.interrupt = &interrupt;
-              with_interrupt.progress = relay.hook();
-              write_next_fins(choose_next_fins(db, model, printable_candidates(db, model, with_interrupt),
-                                               with_interrupt),
-                              def, db, dir);
-            },
-            relay.poll());
-        return from_json(read_json_file((fs::path(dir) / "next.json").string()));
+         const py::object& database, const py::object& printer, bool converged,
+         const std::vector<double>& frequencies_hz, const std::string& criterion, const py::object& measured,
+         bool replicate) {
+        const PythonNextArgs a{fins,   resins, thicknesses_mm, frequencies_hz, replicates, sd_cm_s,
+                               random, seed,   threads,        converged,      criterion,  replicate};
+        return next_fins(calibrated, out, a, measured, progress, database, printer);
       },
       py::arg("calibrated"), py::kw_only(), py::arg("out"), py::arg("fins") = 3,
       py::arg("resins") = std::vector<std::string>{}, py::arg("thicknesses_mm") = std::vector<double>{},
       py::arg("replicates") = 5, py::arg("sd_cm_s") = 0.3, py::arg("random") = false, py::arg("seed") = 1,
       py::arg("threads") = 0, py::arg("progress") = py::none(), py::arg("database") = py::none(),
       py::arg("printer") = py::none(), py::arg("converged") = false,
+      py::arg("frequencies_hz") = std::vector<double>{}, py::arg("criterion") = "prediction",
+      py::arg("measured") = py::none(), py::arg("replicate") = false,
       R"(Which fins to print next (the CLI's `finforge trials next`): the predicted optimum, then greedy
-D-optimal picks on the calibrated coefficients, from every material of the resin pair (default: the
-calibrated fin's and the tab's) at each thickness (default 1, 1.5, 2 mm). Writes the picks' designs,
-next.json and a blind plan into `out`; returns next.json's contents (every candidate's predicted speed
-with its 95 % interval, sensitivity and pick). progress: called on this thread as the candidates'
-simulations go, with {"done": ..., "total": ...}; raise in it to stop. converged: every candidate on its
-own converged chain, as `trials plan`'s.)");
+picks that most lower every candidate's relative prediction variance (criterion="d-optimal": the
+calibrated coefficients' log det), from every material of the resin pair (default: the calibrated fin's
+and the tab's) at each thickness (default 1, 1.5, 2 mm) and each of frequencies_hz (default: the
+calibrated gait). measured: the plan.json (or a list) of fins swum already, not picked again unless
+replicate. Writes the picks' designs, next.json and a blind plan into `out`; returns next.json's
+contents (every candidate's predicted speed with its 95 % interval, sensitivity and pick). progress:
+called on this thread as the candidates' simulations go, with {"done": ..., "total": ...}; raise in it
+to stop. converged: every candidate on its own converged chain, as `trials plan`'s.)");
 }
 
 }  // namespace
@@ -229,18 +274,19 @@ plus warnings.)");
       "analyze",
       [](const py::object& plan, const py::object& sheet, const py::object& out, bool calibrate,
          bool fit_thrust, const std::string& coefficients, int threads, const py::object& database,
-         const py::object& printer) {
+         const py::object& printer, const py::object& progress) {
         check_calibration_model(coefficients, "coefficients");
         AnalysisOptions o;
         o.calibrate = calibrate;
         o.fit_thrust = fit_thrust;
         o.coefficients = coefficients;
         o.threads = threads;
-        return analyze(plan, sheet, out, o, *load_database(database, printer));
+        return analyze(plan, sheet, out, o, *load_database(database, printer), progress);
       },
       py::arg("plan"), py::arg("sheet"), py::kw_only(), py::arg("out") = py::none(),
       py::arg("calibrate") = true, py::arg("fit_thrust") = false, py::arg("coefficients") = "drag",
       py::arg("threads") = 0, py::arg("database") = py::none(), py::arg("printer") = py::none(),
+      py::arg("progress") = py::none(),
       R"(Analyse a filled sheet against its plan (the CLI's `finforge trials analyze`).
 
 plan: plan.json; sheet: the filled plan.csv (or lists of both: sessions analysed together, the session a
@@ -248,6 +294,8 @@ factor); out: default analysis/ beside the (first) plan.
 calibrate: fit the body's surge drag to the measured speeds; fit_thrust: also a fin force scale;
 coefficients: 'drag', 'drag+thrust', 'drag+damping', 'drag+modulus', 'drag+damping+modulus', 'auto' or 'auto+fin' (AICc). The calibration reports each coefficient's 95 %
 interval, the most correlated pair and the model gap; calibrated.json carries them.
+progress: called on this thread after each of the calibration's fits with {"done": ..., "total": ...}
+(fits); raise in it to stop.
 Returns analysis.json's contents as a dict (per-fin mean, sd, ci95 in cm/s, predictions, Spearman,
 the block model: block and session effects, drift, pairwise comparisons with Holm's correction; the
 calibration), plus out.)");

@@ -274,7 +274,7 @@ std::vector<double> least_squares_covariance(const std::vector<double>& jacobian
 }
 
 void calibrate(const TrialPlan& plan, const FinMeans& data, const std::string& model, int threads,
-               Calibration& c, const std::function<void()>* interrupt) {
+               Calibration& c, const std::function<void()>* interrupt, const FitProgress* progress) {
   ThreadPool pool(resolve_thread_count(threads));
   Fit f{plan, data, {}, 0, 1, {}, pool, interrupt};
   for (std::size_t i = 0; i < data.n.size(); ++i)
@@ -318,7 +318,10 @@ void calibrate(const TrialPlan& plan, const FinMeans& data, const std::string& m
   if (model == "auto+fin" && m >= 9) models.push_back({kDrag, kDamping, kModulus});
   models = identifiable(f, models, c.warnings);
   c.selection = models.size() > 1 ? "AICc" : "fixed";
-  for (const auto& keys : models) c.candidates.push_back(f.fit(keys));
+  for (const auto& keys : models) {
+    c.candidates.push_back(f.fit(keys));
+    if (progress != nullptr) (*progress)(c.candidates.size(), models.size());
+  }
   const ModelCandidate& best = *std::min_element(
       c.candidates.begin(), c.candidates.end(),
       [](auto& a, auto& b) { return !std::isnan(a.aicc) && (std::isnan(b.aicc) || a.aicc < b.aicc); });

@@ -63,8 +63,12 @@ struct FinMeans {
 // `model`: "drag", "drag+thrust" or "auto"; anything else is an InputError naming `field`.
 void check_calibration_model(const std::string& model, const std::string& field);
 // `interrupt`, when set, is every fit simulation's SimulationOptions::interrupt (Python's Ctrl-C).
+// `progress`, when set, is called after each candidate's fit with the fits done and their count (a fit
+// is seconds of simulation: a progress line's unit).
+using FitProgress = std::function<void(std::size_t done, std::size_t total)>;
 void calibrate(const TrialPlan& plan, const FinMeans& data, const std::string& model, int threads,
-               Calibration& calibration, const std::function<void()>* interrupt = nullptr);
+               Calibration& calibration, const std::function<void()>* interrupt = nullptr,
+               const FitProgress* progress = nullptr);
 
 // The design-file form of a calibration's uncertainty (sim/calibration.h), and `design` with the fitted
 // coefficients and that uncertainty.

@@ -15,8 +15,10 @@
 #include "materials/material_match.h"
 #include "optim/experiment_design.h"
 #include "sim/calibration.h"
+#include "sim/design_fields.h"
 #include "sim/design_io.h"
 #include "trials/tank_resolution.h"
+#include "trials/trial_part.h"
 
 namespace finforge {
 namespace {
@@ -44,13 +46,92 @@ std::vector<std::string> resin_pair(const MaterialDatabase& db, const FinDesign&
   return pair;
 }
 
-std::string mm(double m) {
+// Three significant digits, as names and messages show a thickness or a frequency.
+std::string short_number(double v) {
   std::ostringstream s;
-  s << std::setprecision(3) << m * 1e3;
+  s << std::setprecision(3) << v;
   return s.str();
 }
 
+std::string mm(double m) {
+  return short_number(m * 1e3);
+}
+
+std::vector<double> checked_frequencies(const NextOptions& o) {
+  const DesignField& field = *find_design_field("gait", "frequency_hz");
+  for (const double f : o.frequencies_hz)
+    if (!(f >= field.min && f <= field.max))
+      throw InputError("--frequencies: " + short_number(f) + " Hz is out of range (expected " +
+                       expected_text(field) + ")");
+  return o.frequencies_hz;
+}
+
+// The picks after the optimum, by the chosen criterion, from the calibration's covariance.
+void choose_by_criterion(const CalibrationDef& cal, const NextOptions& o,
+                         const std::vector<NextCandidate>& candidates, std::size_t count,
+                         std::vector<std::size_t> forced, const std::vector<bool>& excluded,
+                         NextChoice& choice) {
+  const std::size_t p = cal.coefficients.size();
+  std::vector<DesignCandidate> dc;
+  for (const auto& c : candidates) {
+    const SpeedInterval& s = c.interval;
+    const double v = o.trial_sd_cm_s * o.trial_sd_cm_s / o.replicates +
+                     s.model_gap_sd_cm_s * s.model_gap_sd_cm_s + s.modulus_sd_cm_s * s.modulus_sd_cm_s +
+                     s.thickness_sd_cm_s * s.thickness_sd_cm_s;
+    dc.push_back({s.gradient_cm_s, std::max(v, 1e-12)});
+  }
+  DesignChoice d;
+  if (o.criterion == NextCriterion::kDOptimal) {
+    Eigen::MatrixXd cov(p, p);
+    for (std::size_t i = 0; i < p; ++i)
+      for (std::size_t j = 0; j < p; ++j) cov(i, j) = cal.log_covariance[i * p + j];
+    const Eigen::MatrixXd info = cov.completeOrthogonalDecomposition().pseudoInverse();
+    std::vector<double> prior(p * p);
+    for (std::size_t i = 0; i < p; ++i)
+      for (std::size_t j = 0; j < p; ++j) prior[i * p + j] = info(i, j);
+    d = greedy_d_optimal(prior, dc, count, forced, excluded);
+    choice.gain_key = "log_det_gain";
+    choice.criterion = "the predicted optimum, then greedy D-optimal on the calibrated log coefficients";
+  } else {
+    // Every candidate's relative variance counts alike: a 10 % error on a slow fin as on a fast one.
+    std::vector<PredictionTarget> targets;
+    for (const auto& c : candidates)
+      targets.push_back({c.interval.gradient_cm_s,
+                         1.0 / std::max(c.interval.nominal_cm_s * c.interval.nominal_cm_s, 1e-12)});
+    d = greedy_prediction_optimal(cal.log_covariance, dc, targets, count, forced, excluded);
+    choice.gain_key = "prediction_variance_gain";
+    choice.criterion =
+        "the predicted optimum, then greedy picks that most lower every candidate's relative prediction "
+        "variance";
+  }
+  choice.picks = d.picks;
+  choice.gain = d.gain;
+}
+
+// The candidates that may be picked (those not swum already, unless replicating); `measured` gets one
+// flag a candidate.
+std::vector<std::size_t> open_candidates(const std::vector<NextCandidate>& candidates, const NextOptions& o,
+                                         std::vector<bool>& measured) {
+  measured.assign(candidates.size(), false);
+  std::vector<std::size_t> open;
+  for (std::size_t i = 0; i < candidates.size(); ++i) {
+    for (const FinDesign& m : o.measured) measured[i] = measured[i] || same_trial(m, candidates[i].design);
+    if (o.replicate || !measured[i]) open.push_back(i);
+  }
+  if (open.empty())
+    throw InputError("--measured: all " + std::to_string(candidates.size()) +
+                     " candidates were swum already (expected one that was not: more --thicknesses or "
+                     "--frequencies, or --replicate)");
+  return open;
+}
+
 }  // namespace
+
+NextCriterion parse_next_criterion(const std::string& text, const std::string& field) {
+  if (text == "prediction") return NextCriterion::kPrediction;
+  if (text == "d-optimal") return NextCriterion::kDOptimal;
+  throw InputError(field + ": '" + text + "' is not known (expected prediction or d-optimal)");
+}
 
 std::uint64_t round_seed(std::uint64_t seed, const FinDesign& calibrated) {
   std::uint64_t h = 1469598103934665603ULL;  // FNV-1a of the design as written
@@ -70,6 +151,7 @@ std::vector<NextCandidate> printable_candidates(const MaterialDatabase& db, cons
       throw InputError("--thicknesses: " + mm(t) + " mm does not print on a " + mm(d.fin.height_m) +
                        " mm high fin (expected " + mm(printer.min_feature_m) + " .. " +
                        mm(printer.max_thickness_to_height * d.fin.height_m) + " mm)");
+  const std::vector<double> frequencies = checked_frequencies(o);
   const Material& a = db.at(pair[0]);
   const Material& b = db.at(pair[1]);
   std::vector<NextCandidate> out;
@@ -81,7 +163,14 @@ std::vector<NextCandidate> printable_candidates(const MaterialDatabase& db, cons
       c.design.fin.thickness_m = t;
       c.design.description = "trials next candidate: " + m->code + " at " + mm(t) + " mm";
       c.name = m->code + "_" + mm(t) + "mm";
-      out.push_back(std::move(c));
+      if (frequencies.empty()) out.push_back(std::move(c));
+      for (const double f : frequencies) {
+        NextCandidate at = c;
+        at.design.gait.frequency_hz = f;
+        at.design.description += ", " + short_number(f) + " Hz";
+        at.name += "_" + short_number(f) + "Hz";
+        out.push_back(std::move(at));
+      }
     }
   }
   if (out.empty()) throw InputError("--resins: no printable material of " + pair[0] + " + " + pair[1]);
@@ -109,6 +198,8 @@ NextChoice choose_next_fins(const MaterialDatabase& db, const FinDesign& calibra
   if (!calibrated.calibration)
     throw InputError("calibration: missing (expected a design written by trials analyze)");
   NextChoice choice;
+  // Which may be picked, before any simulation: a refusal costs nothing.
+  std::vector<std::size_t> open = open_candidates(candidates, o, choice.measured);
   ThreadPool pool(resolve_thread_count(o.threads));
   TrialPlanDef tank;
   tank.settle_s = o.settle_s;
@@ -122,37 +213,20 @@ NextChoice choose_next_fins(const MaterialDatabase& db, const FinDesign& calibra
   for (std::size_t i = 1; i < candidates.size(); ++i)
     if (candidates[i].interval.nominal_cm_s > candidates[choice.optimum].interval.nominal_cm_s)
       choice.optimum = i;
-  const std::size_t count = std::min<std::size_t>(o.fins, candidates.size());
+  const std::size_t count = std::min<std::size_t>(o.fins, open.size());
+  std::vector<bool> excluded(candidates.size(), true);
+  for (const std::size_t i : open) excluded[i] = false;
   if (o.random) {
-    std::vector<std::size_t> order(candidates.size());
-    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
     SeededEngine engine(o.seed);
-    for (std::size_t i = order.size() - 1; i > 0; --i) std::swap(order[i], order[engine.index(i + 1)]);
-    choice.picks.assign(order.begin(), order.begin() + count);
-    choice.log_det_gain.assign(count, 0.0);
+    for (std::size_t i = open.size() - 1; i > 0; --i) std::swap(open[i], open[engine.index(i + 1)]);
+    choice.picks.assign(open.begin(), open.begin() + count);
+    choice.gain.assign(count, 0.0);
     choice.criterion = "random (seed " + std::to_string(o.seed) + ")";
   } else {
-    const CalibrationDef& cal = *calibrated.calibration;
-    const std::size_t p = cal.coefficients.size();
-    Eigen::MatrixXd cov(p, p);
-    for (std::size_t i = 0; i < p; ++i)
-      for (std::size_t j = 0; j < p; ++j) cov(i, j) = cal.log_covariance[i * p + j];
-    const Eigen::MatrixXd info = cov.completeOrthogonalDecomposition().pseudoInverse();
-    std::vector<double> prior(p * p);
-    for (std::size_t i = 0; i < p; ++i)
-      for (std::size_t j = 0; j < p; ++j) prior[i * p + j] = info(i, j);
-    std::vector<DesignCandidate> dc;
-    for (const auto& c : candidates) {
-      const SpeedInterval& s = c.interval;
-      const double v = o.trial_sd_cm_s * o.trial_sd_cm_s / o.replicates +
-                       s.model_gap_sd_cm_s * s.model_gap_sd_cm_s + s.modulus_sd_cm_s * s.modulus_sd_cm_s +
-                       s.thickness_sd_cm_s * s.thickness_sd_cm_s;
-      dc.push_back({s.gradient_cm_s, std::max(v, 1e-12)});
-    }
-    const DesignChoice d = greedy_d_optimal(prior, dc, count, {choice.optimum});
-    choice.picks = d.picks;
-    choice.log_det_gain = d.log_det_gain;
-    choice.criterion = "the predicted optimum, then greedy D-optimal on the calibrated log coefficients";
+    // The optimum first, unless it has been swum (its own trials have confirmed it already).
+    std::vector<std::size_t> forced;
+    if (!excluded[choice.optimum]) forced.push_back(choice.optimum);
+    choose_by_criterion(*calibrated.calibration, o, candidates, count, forced, excluded, choice);
   }
   choice.candidates = std::move(candidates);
   return choice;
@@ -179,8 +253,9 @@ TrialPlan write_next_fins(const NextChoice& choice, const TrialPlanDef& def, con
     const auto at = std::find(choice.picks.begin(), choice.picks.end(), i);
     if (at != choice.picks.end()) {
       row["pick"] = at - choice.picks.begin() + 1;
-      row["log_det_gain"] = choice.log_det_gain[at - choice.picks.begin()];
+      if (!choice.gain_key.empty()) row[choice.gain_key] = choice.gain[at - choice.picks.begin()];
     }
+    if (choice.measured[i]) row["measured"] = true;
     j["candidates"].push_back(row);
   }
   write_file_atomically((d / "next.json").string(), j.dump(2) + "\n");

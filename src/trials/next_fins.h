@@ -1,15 +1,20 @@
 // Which fins to print next: from printable candidates, the ones whose tank trials would most reduce the
 // calibrated model's uncertainty where it matters.
 //
-// Candidates: the calibrated design's geometry and gait in every material of one resin pair (what one
-// Connex job can print) at each printable thickness, or given designs. Each gets its predicted speed, its
-// 95 % interval and its sensitivity g to the calibrated log coefficients (materials/speed_interval.h).
-// Criterion, stated: first the predicted optimum (only its own trials remove its model gap and confirm
-// it), then greedy D-optimal picks (optim/experiment_design.h) from the calibration's information
-// Cov^-1, each fin adding g g^T / v with v = sd_trial^2 / replicates + its modulus, thickness and
-// model-gap variances: the fins that most shrink the coefficients' joint uncertainty, which moves both
-// the optimum's speed and its location. `random`: the same number of distinct candidates, at random
-// (the baseline the simulated lab compares with).
+// Candidates: the calibrated design's geometry in every material of one resin pair (what one Connex job
+// can print) at each printable thickness and each gait frequency, or given designs. Each gets its
+// predicted speed, its 95 % interval and its sensitivity g to the calibrated log coefficients
+// (materials/speed_interval.h). A candidate already swum (`measured`, trial_part.h: same_trial) is not
+// picked again unless `replicate`. Criterion, stated: first the predicted optimum (only its own trials
+// remove its model gap and confirm it), then greedy picks (optim/experiment_design.h), each fin observed
+// with v = sd_trial^2 / replicates + its modulus, thickness and model-gap variances:
+// - `prediction` (the default): the fin that most lowers the sum over every candidate of its relative
+//   prediction variance g Cov g^T / speed^2, Cov updated pick by pick: the model learnt where the lab
+//   will choose materials, not only at its optimum;
+// - `d-optimal`: the fin that most increases log det of the information Cov^-1 + sum g g^T / v, the one
+//   that most shrinks the coefficients' joint uncertainty.
+// `random`: the same number of distinct candidates, at random (the baseline the simulated lab compares
+// with).
 #pragma once
 
 #include <cstdint>
@@ -25,12 +30,23 @@
 
 namespace finforge {
 
+enum class NextCriterion { kPrediction, kDOptimal };
+
+// "prediction" or "d-optimal"; an InputError naming `field` otherwise.
+NextCriterion parse_next_criterion(const std::string& text, const std::string& field);
+
 struct NextOptions {
   int fins = 3;                     // how many to pick, 1 .. 50
   std::vector<std::string> resins;  // the resin pair; empty: the calibrated fin's and the printer's tab resin
   std::vector<double> thicknesses_m;  // empty: 1, 1.5 and 2 mm (those the printer can make)
-  int replicates = 5;                 // trials per picked fin
-  double trial_sd_cm_s = 0.3;         // assumed trial-to-trial sd
+  // Each candidate at each of these servo frequencies (damping and stiffness separate with frequency);
+  // empty: the calibrated design's gait only. In a design's range (gait.frequency_hz).
+  std::vector<double> frequencies_hz;
+  NextCriterion criterion = NextCriterion::kPrediction;
+  std::vector<FinDesign> measured;  // designs swum already (the plans analysed): not picked again
+  bool replicate = false;           // ... unless replication is the point
+  int replicates = 5;               // trials per picked fin
+  double trial_sd_cm_s = 0.3;       // assumed trial-to-trial sd
   bool random = false;
   std::uint64_t seed = 1;  // random picks only
   int threads = 0;
@@ -55,14 +71,17 @@ struct NextCandidate {
 
 struct NextChoice {
   std::vector<NextCandidate> candidates;
-  std::size_t optimum = 0;           // the highest predicted speed
-  std::vector<std::size_t> picks;    // into candidates, in the order chosen
-  std::vector<double> log_det_gain;  // per pick (0 for random picks)
+  std::size_t optimum = 0;         // the highest predicted speed
+  std::vector<std::size_t> picks;  // into candidates, in the order chosen
+  std::vector<double> gain;        // per pick, the criterion's (0 for random picks)
+  std::string gain_key;            // next.json's name for it: "log_det_gain", "prediction_variance_gain"
+  std::vector<bool> measured;      // per candidate: swum already (not picked unless replicating)
   std::string criterion;
 };
 
-// The calibrated design in every material of the resin pair at each printable thickness, named
-// "<CODE>_<thickness>mm"; an InputError naming the option when the pair or a thickness cannot print.
+// The calibrated design in every material of the resin pair at each printable thickness (and frequency),
+// named "<CODE>_<thickness>mm" (and "_<frequency>Hz" when frequencies are given); an InputError naming
+// the option when the pair or a thickness cannot print or a frequency is out of range.
 std::vector<NextCandidate> printable_candidates(const MaterialDatabase& db, const FinDesign& calibrated,
                                                 const NextOptions& options);
 // Given designs get the calibration's coefficients and uncertainty (they are predicted on its model).

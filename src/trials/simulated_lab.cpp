@@ -123,6 +123,8 @@ LabResult run_simulated_lab(const LabOptions& o, const MaterialDatabase& db) {
   next.random = o.random;
   next.threads = o.threads;
   next.converged = o.converged;
+  next.criterion = o.criterion;
+  next.frequencies_hz = o.frequencies_hz;
   LabResult result;
   for (int round = 0; round <= o.rounds; ++round) {
     Calibration c;
@@ -135,6 +137,8 @@ LabResult run_simulated_lab(const LabOptions& o, const MaterialDatabase& db) {
                                      std::to_string(lab.plan.fins.size()) +
                                      " printed fins): its coefficients and their uncertainty.";
     next.seed = o.seed * 1000003ULL + static_cast<std::uint64_t>(round);
+    next.measured.clear();
+    for (const PlannedFin& f : lab.plan.fins) next.measured.push_back(f.design);
     const NextChoice choice = choose_next_fins(db, model, printable_candidates(db, model, next), next);
     LabRound r;
     r.fins_measured = static_cast<int>(lab.plan.fins.size());
@@ -193,7 +197,9 @@ nlohmann::json lab_to_json(const LabOptions& o, const LabResult& r) {
                        {"true_print_cm_s", c.true_print_cm_s}});
   nlohmann::json out = {
       {"seed", o.seed},
-      {"selection", o.random ? "random" : "trials next"},
+      {"selection", o.random                                  ? "random"
+                    : o.criterion == NextCriterion::kDOptimal ? "trials next, d-optimal"
+                                                              : "trials next, prediction"},
       {"truth",
        {{"surge_drag_coefficient", o.truth.surge_drag_coefficient},
         {"fin_force_scale", o.truth.fin_force_scale},

@@ -4,10 +4,10 @@
 // The truth is the simulator with a different body and coefficients (LabTruth) and trial noise. Each
 // printed fin is one print: its modulus drawn uniformly over its material's range and its thickness off
 // by a uniform draw over the printer's error. Round 0 prints the paper's six-material set; each later
-// round calibrates on every fin measured so far ("auto": AICc), asks trials next for K fins (or K at
-// random) from the Tango + VeroWhitePlus candidates, and prints and swims them. After each calibration the
-// predicted best candidate's speed and 95 % interval are compared with the true speed of a print of it,
-// and (last round) every candidate's interval with a fresh print's true speed (the coverage).
+// round calibrates on every fin measured so far ("auto": AICc), asks trials next for K fins not swum yet
+// (or K at random) from the Tango + VeroWhitePlus candidates, and prints and swims them. After each
+// calibration the predicted best candidate's speed and 95 % interval are compared with the true speed of a
+// print of it, and (last round) every candidate's interval with a fresh print's true speed (the coverage).
 #pragma once
 
 #include <cstdint>
@@ -18,6 +18,7 @@
 
 #include "materials/material_database.h"
 #include "sim/fin_design.h"
+#include "trials/next_fins.h"
 
 namespace finforge {
 
@@ -47,6 +48,8 @@ struct LabOptions {
   int threads = 0;
   std::string coefficients = "auto";  // what each round's calibration may fit (calibration_fit.h)
   bool converged = false;  // the model predicts every fin on its converged chain (tank_resolution.h)
+  NextCriterion criterion = NextCriterion::kPrediction;  // trials next's (next_fins.h)
+  std::vector<double> frequencies_hz;  // trials next's candidates' gaits; empty: the paper's 0.9 Hz only
   // Called after each round with the round (0 ..) and the true robot's runs so far: a lab takes a minute or
   // more, and says how far it is. Not owned; nullptr: silent.
   const std::function<void(int round, long simulations)>* on_round = nullptr;

@@ -258,7 +258,7 @@ TrialAnalysis analyze_trials(const TrialPlan& plan, const std::vector<MeasuredTr
       data.n.push_back(f.n);
     }
     calibrate(plan, data, options.fit_thrust ? "drag+thrust" : options.coefficients, options.threads,
-              a.calibration, options.interrupt);
+              a.calibration, options.interrupt, options.progress);
     if (a.calibration.done) write_calibrated_design(plan, a.fins, a.calibration);
   }
   return a;

@@ -59,6 +59,8 @@ struct AnalysisOptions {
   std::string coefficients = "drag";
   int threads = 0;
   const std::function<void()>* interrupt = nullptr;  // every fit's simulations (Python's Ctrl-C)
+  // After each of the calibration's fits (calibration_fit.h); not owned.
+  const std::function<void(std::size_t done, std::size_t total)>* progress = nullptr;
 };
 
 // One print of a design in one session (the same design printed again stays a separate print).

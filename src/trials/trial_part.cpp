@@ -8,6 +8,8 @@
 
 #include "core/error.h"
 #include "sim/batch.h"
+#include "sim/design_fields.h"
+#include "sim/design_io.h"
 
 namespace finforge {
 namespace {
@@ -104,6 +106,45 @@ std::string gait_text(const GaitDef& g) {
   std::string s = num(g.frequency_hz) + " Hz +-" + num(g.amplitude_rad * kDeg) + " deg";
   if (g.bias_rad != 0.0) s += ", bias " + num(g.bias_rad * kDeg) + " deg";
   return s;
+}
+
+namespace {
+
+// Equal trees, numbers to 1e-9 relative: a design read back from a file may differ in the last digits
+// (15 deg written as 14.999999999997168 by an older writer), and that is the same fin.
+bool close_json(const nlohmann::json& a, const nlohmann::json& b) {
+  if (a.is_number() && b.is_number()) {
+    const double x = a.get<double>(), y = b.get<double>();
+    return std::abs(x - y) <= 1e-9 * std::max(std::abs(x), std::abs(y));
+  }
+  if (a.type() != b.type() || a.size() != b.size()) return false;
+  if (a.is_object()) {
+    for (auto it = a.begin(); it != a.end(); ++it)
+      if (!b.contains(it.key()) || !close_json(it.value(), b.at(it.key()))) return false;
+    return true;
+  }
+  if (a.is_array()) {
+    for (std::size_t i = 0; i < a.size(); ++i)
+      if (!close_json(a[i], b[i])) return false;
+    return true;
+  }
+  return a == b;
+}
+
+}  // namespace
+
+bool same_trial(const FinDesign& a, const FinDesign& b) {
+  const auto as_swum = [](FinDesign d) {
+    const FinDesign nominal;
+    for (const DesignField& f : design_fields())
+      if ((f.flags & kFieldCalibratable) != 0 && f.value != nullptr) f.value(d) = f.get(nominal);
+    d.description.clear();
+    d.calibration.reset();
+    d.simulation = nominal.simulation;
+    d.fin.segments = nominal.fin.segments;
+    return design_to_json(d);
+  };
+  return close_json(as_swum(a), as_swum(b));
 }
 
 PartSpeedRange part_speed_range(const MaterialDatabase& db, const FinDesign& design, int threads,

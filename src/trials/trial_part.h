@@ -34,6 +34,11 @@ std::string part_text(const PartDescription& part);
 // "0.9 Hz +-15 deg" (and "bias 5 deg" when not 0).
 std::string gait_text(const GaitDef& gait);
 
+// Whether two designs are the same trial: the same part (material, planform, thickness, bands) on the
+// same robot at the same gait, whatever their chains, their simulated timing or the coefficients and
+// description a calibration gave them (a plan's design and trials next's candidate of it are one fin).
+bool same_trial(const FinDesign& a, const FinDesign& b);
+
 // The steady speed of `design` at nominal values, and its least and greatest over each band's (or the
 // fin's, or a voxel blend's at every chord position) modulus range, every band at the same end of its
 // range, times the printer's thickness error at root and tip: nine simulations.

@@ -113,7 +113,18 @@ INSTANTIATE_TEST_SUITE_P(
                               "--length-unit: unit 'inch' is not known"},
                     BadTrials{"trials import-track " + kSixFins +
                                   "plan/tracks/trial01.csv --length-unit cm --settle 60s --out DIR/out",
-                              "within the settle of 60 s"}));
+                              "within the settle of 60 s"},
+                    BadTrials{"trials next " FINFORGE_SOURCE_DIR
+                              "/examples/trials/calibrated_lab.json --criterion best --out DIR/out",
+                              "--criterion: 'best' is not known (expected prediction or d-optimal)"},
+                    BadTrials{"trials next " FINFORGE_SOURCE_DIR
+                              "/examples/trials/calibrated_lab.json --frequencies 0.9Hz,30Hz --out DIR/out",
+                              "--frequencies: 30 Hz is out of range"},
+                    BadTrials{"trials next " FINFORGE_SOURCE_DIR "/examples/trials/calibrated_lab.json "
+                              "--candidates " FINFORGE_SOURCE_DIR
+                              "/examples/trials/paper_six_fins/1_flx980.json --measured " FINFORGE_SOURCE_DIR
+                              "/examples/trials/paper_six_fins/plan/plan.json --out DIR/out",
+                              "--measured: all 1 candidates were swum already"}));
 
 }  // namespace
 }  // namespace finforge

@@ -107,7 +107,10 @@ def test_open_plan_equals_the_cli_open_sheet(scratch):
 def test_next_equals_the_cli_and_calibration_reports_its_uncertainty(scratch):
     finforge.trials.plan(SIX, out=scratch / "plan")
     sheet = fill(scratch / "plan", 1.3, seed=7)
-    a = finforge.trials.analyze(scratch / "plan" / "plan.json", sheet, out=scratch / "a", coefficients="auto")
+    fits = []
+    a = finforge.trials.analyze(scratch / "plan" / "plan.json", sheet, out=scratch / "a", coefficients="auto",
+                                progress=fits.append)
+    assert fits and fits[-1] == {"done": 2, "total": 2}  # drag, then drag + thrust: AICc's two fits
     u = a["calibration"]["uncertainty"]
     assert u["selection"] == "AICc" and len(u["candidates"]) == 2 and u["residual_dof"] >= 4
     lo, hi = u["fitted"][0]["ci95"]
@@ -120,6 +123,17 @@ def test_next_equals_the_cli_and_calibration_reports_its_uncertainty(scratch):
     assert seen and seen[-1]["done"] == seen[-1]["total"] > 0  # every candidate's simulations counted
     picked = sorted((c for c in n["candidates"] if "pick" in c), key=lambda c: c["pick"])
     assert len(picked) == 2 and picked[0]["predicted_optimum"]
+    # The fins swum already are not picked again, and the other criterion is the CLI's too.
+    swum = scratch / "plan" / "plan.json"
+    cli("trials", "next", calibrated, "--fins", "2", "--measured", swum, "--criterion", "d-optimal",
+        "--out", scratch / "cli_measured")
+    m = finforge.trials.next(calibrated, out=scratch / "py_measured", fins=2, measured=swum,
+                             criterion="d-optimal")
+    assert (scratch / "py_measured" / "next.json").read_bytes() == (
+        scratch / "cli_measured" / "next.json").read_bytes()
+    assert m["criterion"].endswith("D-optimal on the calibrated log coefficients")
+    measured = [c for c in m["candidates"] if c.get("measured")]
+    assert measured and not any("pick" in c for c in measured)
     # A calibrated design's simulate carries its interval, as the CLI's.
     r = finforge.simulate(calibrated)
     assert r["steady_speed_95_cm_s"]["low"] < r["steady_speed_cm_s"] < r["steady_speed_95_cm_s"]["high"]

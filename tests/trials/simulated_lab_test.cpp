@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <functional>
+#include <set>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -25,8 +27,22 @@ TEST(SimulatedLab, TwoRoundsOfTrialsNextFindTheBestFinWithinTenPercentAndBeatRan
     EXPECT_LT(last.error_fraction(), 0.10) << "seed " << seed;
     EXPECT_TRUE(last.covers()) << last.low_cm_s << " .. " << last.high_cm_s << " vs " << last.true_print_cm_s;
     EXPECT_LE(last.error_fraction(), next.rounds.front().error_fraction()) << "seed " << seed;
-    // The first picks of a round are the predicted optimum; the six-fin round is the same for both arms.
-    EXPECT_EQ(next.rounds.front().picked.front(), next.rounds.front().best);
+    // No fin is swum twice: none of the six (1 mm) is picked, nor a fin of an earlier round. The first
+    // pick of a round is the predicted optimum unless it was swum already.
+    for (const LabResult* arm : {&next, &random}) {
+      std::set<std::string> swum{"FLX980_1mm",     "FLX9860-DM_1mm", "FLX9885-DM_1mm",
+                                 "FLX9895-DM_1mm", "RGD8530-DM_1mm", "RGD835_1mm"};
+      for (const LabRound& r : arm->rounds) {
+        if (&r != &arm->rounds.back()) {
+          EXPECT_EQ(r.picked.size(), 3u);
+        }
+        if (arm == &next && !r.picked.empty() && swum.count(r.best) == 0) {
+          EXPECT_EQ(r.picked.front(), r.best);
+        }
+        for (const std::string& p : r.picked) EXPECT_TRUE(swum.insert(p).second) << p << " swum twice";
+      }
+    }
+    // The six-fin round is the same for both arms.
     EXPECT_EQ(next.rounds.front().predicted_cm_s, random.rounds.front().predicted_cm_s);
     next_error += last.error_fraction();
     random_error += random.rounds.back().error_fraction();
