@@ -65,7 +65,11 @@ int run_plan(const TrialsArgs& a) {
   def.threads = a.threads;
   def.blind = !a.open;
   def.converged = a.converged;
-  const TrialPlan plan = make_trial_plan(a.design_files, def, *load_database(a.database));
+  ProgressMeter meter("plan", "fins", stderr_progress_sink());  // stderr: stdout keeps the table
+  const std::function<void(std::size_t, std::size_t)> progress = std::ref(meter);
+  if (!a.quiet) def.progress = &progress;
+  TrialPlan plan = make_trial_plan(a.design_files, def, *load_database(a.database));
+  plan.def.progress = nullptr;
   const OutputFolderLock lock(a.out, "--out");
   write_trial_plan(plan, a.out);
   for (const auto& w : plan.warnings) std::cerr << "warning: " << w << '\n';
@@ -222,7 +226,7 @@ void print_lab(const std::string& arm, std::uint64_t seed, const LabResult& r) {
               << x.fins_measured << std::setw(name_width) << x.best << std::fixed << std::setprecision(2)
               << std::setw(26) << interval_text(x.predicted_cm_s, x.low_cm_s, x.high_cm_s) << std::setw(8)
               << x.true_cm_s << std::setw(8) << 100 * x.error_fraction() << std::setw(7) << x.true_print_cm_s
-              << std::setw(8) << (x.covers() ? "yes" : "NO");
+              << std::setw(8) << (x.covers() ? "yes" : "NO") << std::setw(10) << 100 * x.held_out_error();
     for (const auto& k : x.coefficients)
       std::cout << (k == "surge_drag_coefficient"       ? "drag "
                     : k == "fin_added_mass_coefficient" ? "thrust "
@@ -283,10 +287,10 @@ int run_lab(const TrialsArgs& a) {
   };
   if (!a.quiet) o.on_round = &progress;
   std::cout << "arm     seed  round  fins  predicted best        predicted cm/s (95 %)     true    error %  "
-               "print  covers  fitted\n";
+               "print  covers  held-out  fitted\n";
   nlohmann::json all = nlohmann::json::array();
   std::optional<FinDesign> first_model;
-  std::map<std::string, std::vector<double>> final_error;
+  std::map<std::string, std::vector<double>> final_error, held_out_error;
   std::map<std::string, std::pair<int, int>> best_cover, coverage;
   std::map<std::string, std::vector<double>> half_widths, candidate_errors;  // last round, every candidate
   for (int lab = 0; lab < a.labs; ++lab)
@@ -300,6 +304,7 @@ int run_lab(const TrialsArgs& a) {
       all.push_back(lab_to_json(o, r));
       if (!first_model) first_model = r.final_model;
       final_error[arm].push_back(r.rounds.back().error_fraction());
+      held_out_error[arm].push_back(r.rounds.back().held_out_error());
       best_cover[arm].first += r.rounds.back().covers() ? 1 : 0;
       ++best_cover[arm].second;
       coverage[arm].first += r.covered;
@@ -317,10 +322,15 @@ int run_lab(const TrialsArgs& a) {
               << best_cover[arm].second << " labs; all candidates' 95 % intervals covered "
               << coverage[arm].first << "/" << coverage[arm].second << " ("
               << 100.0 * coverage[arm].first / std::max(1, coverage[arm].second) << " %)\n";
-    if (o.truth.out_of_family)  // the in-family lab's output stays as it was
+    if (o.truth.out_of_family)  // not in the in-family lab's output (as before)
       std::cout << arm << ": over every candidate, median error " << 100 * median(candidate_errors[arm])
                 << " %, median 95 % half-width " << 100 * median(half_widths[arm])
                 << " % of the prediction\n";
+    const std::vector<double>& h = held_out_error[arm];
+    std::cout << arm << ": the two held-out fins' worst error, last round: median " << 100 * median(h)
+              << " %, max " << 100 * *std::max_element(h.begin(), h.end()) << " %, under 10 % in "
+              << std::count_if(h.begin(), h.end(), [](double e) { return e < 0.10; }) << "/" << h.size()
+              << " labs\n";
   }
   if (lock) {
     write_file_atomically((std::filesystem::path(a.out) / "lab.json").string(), all.dump(2) + "\n");
@@ -418,6 +428,7 @@ void register_trials(CLI::App& app, int& status) {
   plan->add_flag("--open", a->open,
                  "the open sheet (fin names and predictions on it), for pilots; default: blind, by code");
   plan->add_flag("--converged", a->converged, kConvergedHelp);
+  plan->add_flag("--quiet", a->quiet, "no progress lines on stderr");
   add_database_flags(*plan, a->database);
   plan->callback([a, &status] { status = guarded([&] { return run_plan(*a); }); });
 

@@ -51,19 +51,24 @@ std::vector<std::string> design_files(const py::object& designs, const std::stri
 }
 
 py::dict plan(const py::object& designs, const py::object& out_object, const TrialPlanDef& def,
-              const MaterialDatabase& db) {
+              const MaterialDatabase& db, const py::object& progress) {
   const std::string out = to_path(out_object, "out");
   validate(def);
   const OutputFolderLock lock(out, "out");  // the CLI's rules: one writer, never a folder of the user's
   const std::vector<std::string> files = design_files(designs, out, db);
   TrialPlan p;
-  run_interruptible([&](const std::function<void()>& interrupt) {  // Ctrl-C stops the plan's simulations
-    TrialPlanDef with_interrupt = def;
-    with_interrupt.interrupt = &interrupt;
-    p = make_trial_plan(files, with_interrupt, db);
-    p.def.interrupt = nullptr;  // the hook ends with this call
-    write_trial_plan(p, out);
-  });
+  ProgressRelay relay(progress);
+  run_interruptible(
+      [&](const std::function<void()>& interrupt) {  // Ctrl-C stops the plan's simulations
+        TrialPlanDef with_interrupt = def;
+        with_interrupt.interrupt = &interrupt;
+        with_interrupt.progress = relay.hook();
+        p = make_trial_plan(files, with_interrupt, db);
+        p.def.interrupt = nullptr;  // the hooks end with this call
+        p.def.progress = nullptr;
+        write_trial_plan(p, out);
+      },
+      relay.poll());
   py::dict d = from_json(plan_to_json(p));
   d["warnings"] = p.warnings;
   return d;
@@ -237,7 +242,7 @@ void bind_trials(py::module_& parent) {
       [](const py::object& designs, const py::object& out, int replicates, std::uint64_t seed,
          double distance_m, double settle_s, double sd_cm_s, int threads, bool blind,
          const py::object& database, const py::object& printer, const std::vector<std::string>& resins,
-         double tank_length_m, bool converged) {
+         double tank_length_m, bool converged, const py::object& progress) {
         TrialPlanDef def;
         def.tank_length_m = tank_length_m;
         def.converged = converged;
@@ -248,13 +253,13 @@ void bind_trials(py::module_& parent) {
         def.assumed_sd_m_s = sd_cm_s / 100.0;
         def.threads = threads;
         def.blind = blind;
-        return plan(designs, out, def, *load_database(database, printer, resins));
+        return plan(designs, out, def, *load_database(database, printer, resins), progress);
       },
       py::arg("designs"), py::kw_only(), py::arg("out"), py::arg("replicates") = 5, py::arg("seed") = 1,
       py::arg("distance_m") = 1.0, py::arg("settle_s") = 20.0, py::arg("sd_cm_s") = 0.3,
       py::arg("threads") = 0, py::arg("blind") = true, py::arg("database") = py::none(),
       py::arg("printer") = py::none(), py::arg("resins") = std::vector<std::string>{},
-      py::arg("tank_length_m") = 0.0, py::arg("converged") = false,
+      py::arg("tank_length_m") = 0.0, py::arg("converged") = false, py::arg("progress") = py::none(),
       R"(A randomised complete block trial plan (the CLI's `finforge trials plan`), written to `out`.
 
 designs: a list of design files or Designs (bound to materials), or a dict name -> design.
@@ -264,7 +269,8 @@ sd for the power check; tank_length_m: the tank's length (0: not checked), every
 timed distance and body must fit. converged: predict each fin on its own converged chain (distributed
 forces, 3, 6, 12, ... segments until its speed settles within 1 %, up to 48) instead of its design's N.
 blind: the operator's sheet shows fin codes only (key.html holds the
-key); False: the open sheet. Returns plan.json's contents as a dict (fins with predicted speeds, trials),
+key); False: the open sheet. progress: called on this thread as the fins are predicted, with
+{"done": ..., "total": ...} (fins); raise in it to stop. Returns plan.json's contents as a dict (fins with predicted speeds, trials),
 plus warnings.)");
   bind_next(m);
   m.def("power", &power, py::arg("difference_cm_s"), py::arg("sd_cm_s") = 0.3,

@@ -59,10 +59,15 @@ std::string mm(double m) {
 
 std::vector<double> checked_frequencies(const NextOptions& o) {
   const DesignField& field = *find_design_field("gait", "frequency_hz");
-  for (const double f : o.frequencies_hz)
+  std::set<std::string> seen;  // by name: two frequencies that name alike would write one design file
+  for (const double f : o.frequencies_hz) {
     if (!(f >= field.min && f <= field.max))
       throw InputError("--frequencies: " + short_number(f) + " Hz is out of range (expected " +
                        expected_text(field) + ")");
+    if (!seen.insert(short_number(f)).second)
+      throw InputError("--frequencies: " + short_number(f) +
+                       " Hz is given twice (expected distinct frequencies)");
+  }
   return o.frequencies_hz;
 }
 

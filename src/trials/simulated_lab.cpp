@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iomanip>
 #include <random>
+#include <sstream>
 
 #include "core/error.h"
 #include "core/thread_pool.h"
@@ -19,6 +21,10 @@ namespace {
 // The paper's six-material validation set (Clark et al. 2012, Fig. 6): 8 x 2.5 x 0.1 cm.
 const std::vector<std::string> kSixFins{"FLX980",     "FLX9860-DM", "FLX9885-DM",
                                         "FLX9895-DM", "RGD8530-DM", "RGD835"};
+// The held-out fins: flexible fins (where the structural gap lives) at thicknesses between the
+// candidates' 1, 1.5 and 2 mm, so that no round can print them.
+const std::vector<std::pair<std::string, double>> kHeldOutFins{{"FLX9870-DM", 1.25e-3},
+                                                               {"FLX9895-DM", 0.75e-3}};
 
 struct Lab {
   const LabOptions& o;
@@ -101,6 +107,27 @@ FinDesign paper_fin(const MaterialDatabase& db, const std::string& code) {
   return timed_as_in_the_tank(with_material(d, db.at(code)), TrialPlanDef{});
 }
 
+// The held-out fins as the calibrated model predicts them (on their converged chains when the lab's
+// model is), and their truth as drawn.
+std::vector<LabRound::HeldOut> held_out(Lab& lab, const FinDesign& model) {
+  std::vector<FinDesign> designs;
+  for (const auto& [code, thickness] : kHeldOutFins) {
+    FinDesign d = with_material(model, lab.db.at(code));
+    d.fin.thickness_m = thickness;
+    designs.push_back(d);
+  }
+  if (lab.o.converged) designs = converged_for_the_tank(std::move(designs), lab.pool);
+  const std::vector<SimulationResult> predicted = simulate_all(designs, lab.pool);
+  const std::vector<double> truth = lab.true_speeds(designs, true);
+  std::vector<LabRound::HeldOut> out;
+  for (std::size_t i = 0; i < designs.size(); ++i) {
+    std::ostringstream name;  // as trials next names a candidate
+    name << kHeldOutFins[i].first << "_" << std::setprecision(3) << kHeldOutFins[i].second * 1e3 << "mm";
+    out.push_back({name.str(), predicted[i].valid ? predicted[i].steady_speed_m_s * 100.0 : 0.0, truth[i]});
+  }
+  return out;
+}
+
 }  // namespace
 
 LabResult run_simulated_lab(const LabOptions& o, const MaterialDatabase& db) {
@@ -150,6 +177,7 @@ LabResult run_simulated_lab(const LabOptions& o, const MaterialDatabase& db) {
     r.high_cm_s = best.interval.high_cm_s;
     r.true_cm_s = lab.true_speeds({best.design}, true).front();
     r.true_print_cm_s = lab.true_speeds({best.design}).front();
+    r.held_out = held_out(lab, model);
     if (round < o.rounds) {
       std::vector<FinDesign> picked;
       for (const auto k : choice.picks) {
@@ -176,6 +204,20 @@ LabResult run_simulated_lab(const LabOptions& o, const MaterialDatabase& db) {
   return result;
 }
 
+namespace {
+
+nlohmann::json held_out_json(const LabRound& r) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const LabRound::HeldOut& h : r.held_out)
+    out.push_back({{"fin", h.name},
+                   {"predicted_cm_s", h.predicted_cm_s},
+                   {"true_cm_s", h.true_cm_s},
+                   {"error_fraction", h.error_fraction()}});
+  return out;
+}
+
+}  // namespace
+
 nlohmann::json lab_to_json(const LabOptions& o, const LabResult& r) {
   nlohmann::json rounds = nlohmann::json::array();
   for (const LabRound& x : r.rounds)
@@ -188,7 +230,8 @@ nlohmann::json lab_to_json(const LabOptions& o, const LabResult& r) {
                       {"true_print_cm_s", x.true_print_cm_s},
                       {"error_fraction", x.error_fraction()},
                       {"covers", x.covers()},
-                      {"picked_next", x.picked}});
+                      {"picked_next", x.picked},
+                      {"held_out", held_out_json(x)}});
   nlohmann::json checked = nlohmann::json::array();
   for (const auto& c : r.checked)
     checked.push_back({{"fin", c.name},

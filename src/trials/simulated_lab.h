@@ -10,6 +10,8 @@
 // print of it, and (last round) every candidate's interval with a fresh print's true speed (the coverage).
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <functional>
 #include <nlohmann/json.hpp>
@@ -65,6 +67,19 @@ struct LabRound {
   double error_fraction() const { return std::abs(predicted_cm_s - true_cm_s) / true_cm_s; }
   bool covers() const { return low_cm_s <= true_print_cm_s && true_print_cm_s <= high_cm_s; }
   std::vector<std::string> picked;  // the fins chosen to print next (none after the last round)
+  // Two fins no round prints and no candidate is (kHeldOutFins), the model's nominal prediction against
+  // the truth as drawn: how far the calibration transfers to fins it never saw.
+  struct HeldOut {
+    std::string name;
+    double predicted_cm_s = 0, true_cm_s = 0;
+    double error_fraction() const { return std::abs(predicted_cm_s - true_cm_s) / true_cm_s; }
+  };
+  std::vector<HeldOut> held_out;
+  double held_out_error() const {  // the worst of them
+    double worst = 0.0;
+    for (const HeldOut& h : held_out) worst = std::max(worst, h.error_fraction());
+    return worst;
+  }
 };
 
 struct LabResult {

@@ -198,6 +198,7 @@ TrialPlan make_trial_plan(const std::vector<std::string>& files, const TrialPlan
     fin.expected_time_s = fin.predicted_cm_s > 0 ? def.distance_m / (fin.predicted_cm_s / 100.0) : 0.0;
     fin.tank_needed_m = tank_needed_m(def, fin);
     plan.fins.push_back(std::move(fin));
+    if (def.progress != nullptr) (*def.progress)(plan.fins.size(), files.size());
   }
   check_tank(plan);
   if (def.blind) assign_codes(plan);

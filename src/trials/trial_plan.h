@@ -37,6 +37,9 @@ struct TrialPlanDef {
   bool converged = false;
   // Passed to every simulation (SimulationOptions::interrupt): Python's Ctrl-C. Not owned, not saved.
   const std::function<void()>* interrupt = nullptr;
+  // Called after each fin's predictions (nine simulations, more on a converged chain) with the fins done
+  // and their count: a progress line. Not owned, not saved.
+  const std::function<void(std::size_t done, std::size_t total)>* progress = nullptr;
 };
 
 struct PlannedFin {

@@ -105,7 +105,9 @@ def test_open_plan_equals_the_cli_open_sheet(scratch):
 
 
 def test_next_equals_the_cli_and_calibration_reports_its_uncertainty(scratch):
-    finforge.trials.plan(SIX, out=scratch / "plan")
+    planned = []
+    finforge.trials.plan(SIX, out=scratch / "plan", progress=planned.append)
+    assert planned and planned[-1] == {"done": 6, "total": 6}  # after each fin's predictions
     sheet = fill(scratch / "plan", 1.3, seed=7)
     fits = []
     a = finforge.trials.analyze(scratch / "plan" / "plan.json", sheet, out=scratch / "a", coefficients="auto",

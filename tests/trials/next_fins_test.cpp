@@ -60,6 +60,8 @@ TEST(NextCandidates, EachMaterialAndThicknessAtEachFrequencyNamedByIt) {
     EXPECT_NE(k.name.find(f == 0.6 ? "_0.6Hz" : "_1.5Hz"), std::string::npos) << k.name;
   }
   EXPECT_EQ(names.size(), c.size());
+  o.frequencies_hz = {0.9, 0.9001};  // one name, one design file: refused
+  EXPECT_THROW(printable_candidates(db, calibrated_lab(), o), InputError);
   o.frequencies_hz = {30.0};
   try {
     printable_candidates(db, calibrated_lab(), o);

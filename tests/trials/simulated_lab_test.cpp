@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <functional>
 #include <set>
 #include <string>
@@ -44,6 +45,18 @@ TEST(SimulatedLab, TwoRoundsOfTrialsNextFindTheBestFinWithinTenPercentAndBeatRan
     }
     // The six-fin round is the same for both arms.
     EXPECT_EQ(next.rounds.front().predicted_cm_s, random.rounds.front().predicted_cm_s);
+    // The held-out fins are predicted after every calibration, never printed, and (in family, where
+    // only coefficients differ) predicted within 10 % after the two rounds.
+    for (const LabRound& r : next.rounds) {
+      ASSERT_EQ(r.held_out.size(), 2u);
+      for (const auto& h : r.held_out) {
+        EXPECT_GT(h.predicted_cm_s, 0.0) << h.name;
+        EXPECT_GT(h.true_cm_s, 0.0) << h.name;
+        for (const LabRound& q : next.rounds)
+          EXPECT_EQ(std::count(q.picked.begin(), q.picked.end(), h.name), 0) << h.name;
+      }
+    }
+    EXPECT_LT(last.held_out_error(), 0.10) << "seed " << seed;
     next_error += last.error_fraction();
     random_error += random.rounds.back().error_fraction();
     EXPECT_GT(next.intervals, 0);
@@ -72,6 +85,9 @@ TEST(SimulatedLab, TheOutOfFamilyTruthDiffersInStructureAndSaysHow) {
   const nlohmann::json j = lab_to_json(o, out);
   EXPECT_EQ(j["truth"]["out_of_family"]["segments"], 12);
   EXPECT_EQ(j["truth"]["out_of_family"]["added_mass_coupling"], true);
+  ASSERT_EQ(j["rounds"][0]["held_out"].size(), 2u);
+  EXPECT_EQ(j["rounds"][0]["held_out"][0]["fin"], "FLX9870-DM_1.25mm");
+  EXPECT_EQ(j["rounds"][0]["held_out"][1]["fin"], "FLX9895-DM_0.75mm");
   o.truth.out_of_family = false;
   EXPECT_FALSE(lab_to_json(o, in)["truth"].contains("out_of_family"));
 }
