@@ -10,17 +10,13 @@
 #include "optim/batch_evaluator.h"
 #include "optim/nsga2.h"
 #include "optim/pareto.h"
+#include "sim/converged_chain.h"
 
 namespace finforge {
 
 ExperimentDef at_resolution(const ExperimentDef& experiment, int segments) {
   ExperimentDef e = experiment;
-  e.design.fin.segments = segments;
-  // The distributed forces converge faster in N than the paper's lumped ones (docs/shaped-fins.md).
-  e.design.simulation.hydro_distribution = HydroDistribution::kDistributed;
-  // The dense step's equations in linear time: a 48-segment rung costs about 5x a 6-segment one, not
-  // 50x (docs/results.md, "A step that scales").
-  e.design.simulation.constraint_solver = ConstraintSolver::kChain;
+  e.design = on_converging_chain(e.design, segments);
   return e;
 }
 
@@ -53,7 +49,7 @@ std::vector<Individual> top_of(const Population& p, int top, bool front) {
 // finer figure).
 bool settled(const Evaluation& coarser, const Evaluation& finer, double tolerance) {
   if (!coarser.valid || !finer.valid) return false;
-  const auto close = [&](double a, double b) { return std::abs(b - a) <= tolerance * std::abs(b); };
+  const auto close = [&](double a, double b) { return doubling_settled(a, b, tolerance); };
   if (!close(coarser.fitness, finer.fitness) || coarser.objectives.size() != finer.objectives.size())
     return false;
   for (std::size_t k = 0; k < finer.objectives.size(); ++k)

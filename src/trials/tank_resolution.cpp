@@ -4,16 +4,10 @@
 #include <cmath>
 
 #include "sim/batch.h"
+#include "sim/converged_chain.h"
 
 namespace finforge {
 namespace {
-
-FinDesign on_chain(FinDesign d, int segments) {
-  d.fin.segments = segments;
-  d.simulation.hydro_distribution = HydroDistribution::kDistributed;
-  d.simulation.constraint_solver = ConstraintSolver::kChain;
-  return d;
-}
 
 // One design's ladder so far: the speeds of its rungs, coarse to fine.
 struct Climb {
@@ -24,8 +18,8 @@ struct Climb {
   bool settled(double tolerance) const {
     const std::size_t n = speeds.size();
     if (n < 3) return false;
-    const auto close = [&](double a, double b) { return std::abs(b - a) <= tolerance * std::abs(b); };
-    return close(speeds[n - 3], speeds[n - 2]) && close(speeds[n - 2], speeds[n - 1]);
+    return doubling_settled(speeds[n - 3], speeds[n - 2], tolerance) &&
+           doubling_settled(speeds[n - 2], speeds[n - 1], tolerance);
   }
 };
 
@@ -40,7 +34,7 @@ std::vector<FinDesign> converged_for_the_tank(std::vector<FinDesign> designs, Th
     std::vector<std::size_t> who;
     for (std::size_t i = 0; i < designs.size(); ++i)
       if (!climbs[i].done) {
-        rung.push_back(on_chain(designs[i], climbs[i].segments.back()));
+        rung.push_back(on_converging_chain(designs[i], climbs[i].segments.back()));
         who.push_back(i);
       }
     if (rung.empty()) break;
@@ -59,7 +53,7 @@ std::vector<FinDesign> converged_for_the_tank(std::vector<FinDesign> designs, Th
     }
   }
   for (std::size_t i = 0; i < designs.size(); ++i)
-    if (!climbs[i].segments.empty()) designs[i] = on_chain(designs[i], climbs[i].segments.back());
+    if (!climbs[i].segments.empty()) designs[i] = on_converging_chain(designs[i], climbs[i].segments.back());
   return designs;
 }
 
