@@ -107,12 +107,19 @@ TEST(NextChoice, SkipsSwumFinsAndPicksTheOptimumFirstThenByPredictionVariance) {
   ASSERT_EQ(choice.picks.size(), 3u);  // four candidates, one swum
   EXPECT_TRUE(choice.measured[1]);
   EXPECT_EQ(std::count(choice.picks.begin(), choice.picks.end(), 1u), 0);
-  if (choice.optimum != 1) {
-    EXPECT_EQ(choice.picks.front(), choice.optimum);
-  }
+  ASSERT_NE(choice.optimum, 1u);  // FLX9895-DM is the fastest of the four
+  EXPECT_EQ(choice.picks.front(), choice.optimum);
   EXPECT_EQ(choice.gain_key, "prediction_variance_gain");
   for (const double g : choice.gain) EXPECT_GE(g, 0.0);
   EXPECT_GT(choice.gain.front(), 0.0);
+  // The optimum swum already is not forced first: its trials confirmed it.
+  NextOptions swum_optimum = o;
+  swum_optimum.measured = {designs[choice.optimum]};
+  const NextChoice other =
+      choose_next_fins(default_material_database(), cal, given_candidates(cal, designs, names), swum_optimum);
+  EXPECT_EQ(other.optimum, choice.optimum);
+  EXPECT_EQ(std::count(other.picks.begin(), other.picks.end(), choice.optimum), 0);
+  EXPECT_EQ(other.picks.size(), 3u);
   // Replicating, the swum fin may be picked: all four are.
   o.replicate = true;
   const NextChoice again =
