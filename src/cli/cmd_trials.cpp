@@ -149,14 +149,6 @@ NextOptions next_options(const TrialsArgs& a) {
   return o;
 }
 
-// The designs of the plans swum already (trials plan's or trials next's plan.json).
-std::vector<FinDesign> measured_designs(const std::vector<std::string>& plans, const MaterialDatabase& db) {
-  std::vector<FinDesign> out;
-  for (const std::string& f : plans)
-    for (const PlannedFin& fin : plan_from_json(read_json_file(f), f, &db).fins) out.push_back(fin.design);
-  return out;
-}
-
 int run_next(const TrialsArgs& a) {
   check_output_path(a.out, "--out");
   const std::shared_ptr<const MaterialDatabase> database = load_database(a.database);
@@ -166,7 +158,7 @@ int run_next(const TrialsArgs& a) {
     throw InputError(a.calibrated_file +
                      ": calibration: missing (expected the calibrated.json of trials analyze)");
   NextOptions o = next_options(a);
-  o.measured = measured_designs(a.measured_plans, db);
+  o.measured = swum_designs(a.measured_plans, db);
   const std::uint64_t plan_seed = o.seed;
   if (o.random) o.seed = round_seed(o.seed, calibrated);  // another draw each round, from one --seed
   std::vector<NextCandidate> candidates;

@@ -155,10 +155,7 @@ NextOptions python_next_options(const PythonNextArgs& a, const py::object& measu
   o.frequencies_hz = a.frequencies_hz;
   o.criterion = parse_next_criterion(a.criterion, "criterion");
   o.replicate = a.replicate;
-  if (!measured.is_none())
-    for (const std::string& f : paths(measured, "measured"))
-      for (const PlannedFin& fin : plan_from_json(read_json_file(f), f, &db).fins)
-        o.measured.push_back(fin.design);
+  if (!measured.is_none()) o.measured = swum_designs(paths(measured, "measured"), db);
   o.replicates = a.replicates;
   o.trial_sd_cm_s = a.sd_cm_s;
   o.random = a.random;

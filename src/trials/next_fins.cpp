@@ -138,6 +138,13 @@ NextCriterion parse_next_criterion(const std::string& text, const std::string& f
   throw InputError(field + ": '" + text + "' is not known (expected prediction or d-optimal)");
 }
 
+std::vector<FinDesign> swum_designs(const std::vector<std::string>& plan_files, const MaterialDatabase& db) {
+  std::vector<FinDesign> out;
+  for (const std::string& f : plan_files)
+    for (const PlannedFin& fin : plan_from_json(read_json_file(f), f, &db).fins) out.push_back(fin.design);
+  return out;
+}
+
 std::uint64_t round_seed(std::uint64_t seed, const FinDesign& calibrated) {
   std::uint64_t h = 1469598103934665603ULL;  // FNV-1a of the design as written
   for (const char c : design_to_json(calibrated).dump())

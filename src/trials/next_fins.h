@@ -59,6 +59,10 @@ struct NextOptions {
   const BatchProgress* progress = nullptr;           // after each of the candidates' simulations; not owned
 };
 
+// The designs of the plans swum already (trials plan's or trials next's plan.json files): NextOptions'
+// `measured`.
+std::vector<FinDesign> swum_designs(const std::vector<std::string>& plan_files, const MaterialDatabase& db);
+
 // The seed of a round's random picks: the given seed mixed with the calibrated design (its coefficients
 // and their covariance), so that each round of a lab, calibrated anew, draws other fins from one seed.
 std::uint64_t round_seed(std::uint64_t seed, const FinDesign& calibrated);
