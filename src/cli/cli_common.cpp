@@ -22,8 +22,8 @@ void add_design_flags(CLI::App& c, DesignFlags& f) {
   c.add_option("--dt", f.dt, "ODE time step, e.g. 2ms [default 4ms]");
   c.add_option("--hydro", f.hydro, "segment forces: lumped (the paper) or distributed [default lumped]");
   c.add_option("--constraint-solver", f.constraint_solver,
-               "the joints' solve: dense (ODE's dense step, the reference) or chain (the same equations in "
-               "linear time) [default dense]");
+               "the joints' solve: dense (ODE's dense step, the reference), chain (the same equations in "
+               "linear time) or auto (chain unless the fin is a uniform rectangle) [default auto]");
 }
 
 void add_database_flags(CLI::App& c, DatabaseFlags& f) {

@@ -66,7 +66,8 @@ void print_refinement(const ExperimentDef& e, const EvolutionResult& r) {
             << best->refined.fitness << " cm/s at " << best->segments << " segments ("
             << best->coarse.evaluation.fitness << " on " << e.design.fin.segments << "; coarse rank "
             << best->coarse_rank + 1 << " of its run)";
-  std::cout << "; " << ranking_flips(r.refined) << " pairs ranked otherwise than coarse";
+  const int flips = ranking_flips(r.refined);
+  std::cout << "; " << flips << (flips == 1 ? " pair" : " pairs") << " ranked otherwise than coarse";
   if (unconverged > 0)
     std::cout << "; " << unconverged << " not converged at " << e.refine.max_segments << " segments";
   std::cout << std::setprecision(6) << "\n";

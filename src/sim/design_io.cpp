@@ -195,9 +195,10 @@ HydroDistribution parse_hydro_distribution(const std::string& text, const std::s
 }
 
 ConstraintSolver parse_constraint_solver(const std::string& text, const std::string& field) {
+  if (text == "auto") return ConstraintSolver::kAuto;
   if (text == "dense") return ConstraintSolver::kDense;
   if (text == "chain") return ConstraintSolver::kChain;
-  throw InputError(field + ": '" + clip_for_message(text) + "' is not known (expected dense or chain)");
+  throw InputError(field + ": '" + clip_for_message(text) + "' is not known (expected auto, dense or chain)");
 }
 
 FinDesign design_from_json(const nlohmann::json& document, const std::string& source,
@@ -256,8 +257,9 @@ nlohmann::json design_to_json(const FinDesign& d) {
   if (d.body.added_mass_coupling) j["body"]["added_mass_coupling"] = true;  // absent: the paper's model
   j["simulation"]["hydro_forces"] =
       d.simulation.hydro_distribution == HydroDistribution::kLumped ? "lumped" : "distributed";
-  if (d.simulation.constraint_solver == ConstraintSolver::kChain)  // absent: the dense reference
-    j["simulation"]["constraint_solver"] = "chain";
+  if (d.simulation.constraint_solver != ConstraintSolver::kAuto)  // absent: auto
+    j["simulation"]["constraint_solver"] =
+        d.simulation.constraint_solver == ConstraintSolver::kChain ? "chain" : "dense";
   if (d.calibration) j["calibration"] = calibration_to_json(*d.calibration);
   return j;
 }

@@ -35,7 +35,7 @@ FinDesign read_design_file(const std::string& path, const MaterialCatalogue* cat
 
 // "lumped" or "distributed"; anything else is an InputError naming `field`.
 HydroDistribution parse_hydro_distribution(const std::string& text, const std::string& field);
-// "dense" or "chain"; anything else is an InputError naming `field`.
+// "auto", "dense" or "chain"; anything else is an InputError naming `field`.
 ConstraintSolver parse_constraint_solver(const std::string& text, const std::string& field);
 
 // Every field, in file units.

@@ -76,4 +76,11 @@ double fin_mass(const FinDef& fin) {
   return fin.material.density_kg_m3 * fin.length_m * fin.height_m * fin.thickness_m;
 }
 
+bool uses_chain_step(const FinDesign& design) {
+  const SimulationDef& s = design.simulation;
+  if (s.solver_iterations > 0) return false;  // ODE's iterative step, which takes ODE's joints
+  return s.constraint_solver == ConstraintSolver::kChain ||
+         (s.constraint_solver == ConstraintSolver::kAuto && !is_uniform(design.fin));
+}
+
 }  // namespace finforge

@@ -20,7 +20,11 @@ enum class HydroDistribution {
 
 // How the fin's joints are solved each step (docs/results.md, "A step that scales").
 enum class ConstraintSolver {
-  kDense,  // ODE's dense step (dWorldStep with the joints): the reference and the default
+  // The default: the chain step for a fin that is not a uniform rectangle (shaped, tapered, banded,
+  // voxel), the dense step for the paper's rectangle, whose figures stay bit-identical with every
+  // earlier one. The two agree to under 1e-9 of a speed (scripts/chain_step_check.py).
+  kAuto,
+  kDense,  // ODE's dense step (dWorldStep with the joints): the reference
   kChain,  // the same equations in linear time (sim/chain_constraints.h); ODE integrates the bodies
 };
 
@@ -112,9 +116,9 @@ struct SimulationDef {
   // (dWorldQuickStep) with this many SOR iterations, 1 .. 1000. Not a design-file key: `bench --design`
   // measured it far from the dense step on chains of 12 segments or more (docs/results.md).
   int solver_iterations = 0;
-  // Design-file key "constraint_solver": "dense" (the default, not written) or "chain". Ignored (dense)
-  // when solver_iterations > 0.
-  ConstraintSolver constraint_solver = ConstraintSolver::kDense;
+  // Design-file key "constraint_solver": "auto" (the default, not written), "dense" or "chain". Ignored
+  // (dense) when solver_iterations > 0; see uses_chain_step().
+  ConstraintSolver constraint_solver = ConstraintSolver::kAuto;
 };
 
 // What a tank calibration (`trials analyze`) leaves in the design it writes: how far to trust the fitted
@@ -179,6 +183,8 @@ double fin_mass(const FinDef& fin);
 bool is_shaped(const FinDef& fin);
 bool is_uniform(const FinDef& fin);
 bool is_graded(const FinDef& fin);
+// Whether a rollout of this design solves its joints with the chain step (ConstraintSolver).
+bool uses_chain_step(const FinDesign& design);
 // The span d(s), thickness h(s) and band at a chord fraction s in [0, 1].
 double span_at(const FinDef& fin, double chord_fraction);
 double thickness_at(const FinDef& fin, double chord_fraction);

@@ -150,7 +150,7 @@ OdeWorld::OdeWorld(const FishModel& model)
                     model.segment_ode_yaw_inertia_kg_m2[i]);
     dBodySetPosition(segments[i], tail_x - (i + 0.5) * ls, 0, 0);
   }
-  if (d.simulation.constraint_solver == ConstraintSolver::kChain && d.simulation.solver_iterations == 0)
+  if (uses_chain_step(d))
     make_chain_joints(model, tail_x);
   else
     make_ode_joints(model, tail_x);

@@ -192,9 +192,35 @@ TEST(ChainStep, MatchesTheDenseStepWhenTheServoSaturates) {
   expect_chain_matches_dense(d, "servo at its limit");
 }
 
-TEST(ChainStep, TheDesignFileKeyIsWrittenOnlyForTheChainAndABadValueIsRefusedNamingIt) {
+TEST(ChainStep, AutoTakesTheDenseStepForTheRectangleAndTheChainStepForAShapedFin) {
+  FinDesign rectangle;
+  rectangle.simulation.duration_s = 3.0;
+  rectangle.fin.segments = 6;
+  rectangle.fin.span_profile = {{0.0, 0.025}, {1.0, 0.025}};  // lists that describe the rectangle
+  ASSERT_EQ(rectangle.simulation.constraint_solver, ConstraintSolver::kAuto);
+  EXPECT_FALSE(uses_chain_step(rectangle));
+  const auto same_bits = [](const FinDesign& a, const FinDesign& b) {
+    const SimulationResult x = simulate(make_model(a)), y = simulate(make_model(b));
+    return x.steady_speed_m_s == y.steady_speed_m_s && x.mean_servo_power_w == y.mean_servo_power_w;
+  };
+  // The paper's rectangle: bit-identical with the dense step, as every earlier figure of it.
+  EXPECT_TRUE(same_bits(rectangle, with_solver(rectangle, ConstraintSolver::kDense)));
+  FinDesign shaped = rectangle;
+  shaped.fin.span_profile = {{0.0, 0.020}, {1.0, 0.032}};
+  EXPECT_TRUE(uses_chain_step(shaped));
+  EXPECT_TRUE(same_bits(shaped, with_solver(shaped, ConstraintSolver::kChain)));
+  EXPECT_FALSE(same_bits(shaped, with_solver(shaped, ConstraintSolver::kDense)));  // round-off apart
+  shaped.simulation.solver_iterations = 20;  // ODE's iterative step takes ODE's joints
+  EXPECT_FALSE(uses_chain_step(shaped));
+}
+
+TEST(ChainStep, TheDesignFileKeyIsWrittenOnlyWhenNotAutoAndABadValueIsRefusedNamingIt) {
   FinDesign d;
-  EXPECT_FALSE(design_to_json(d)["simulation"].contains("constraint_solver"));  // dense: files unchanged
+  EXPECT_FALSE(design_to_json(d)["simulation"].contains("constraint_solver"));  // auto: files unchanged
+  d.simulation.constraint_solver = ConstraintSolver::kDense;
+  EXPECT_EQ(design_to_json(d)["simulation"]["constraint_solver"], "dense");
+  EXPECT_EQ(design_from_json(design_to_json(d), "d.json", nullptr).simulation.constraint_solver,
+            ConstraintSolver::kDense);
   d.simulation.constraint_solver = ConstraintSolver::kChain;
   const nlohmann::json written = design_to_json(d);
   EXPECT_EQ(written["simulation"]["constraint_solver"], "chain");
@@ -207,7 +233,7 @@ TEST(ChainStep, TheDesignFileKeyIsWrittenOnlyForTheChainAndABadValueIsRefusedNam
     FAIL() << "a bad solver was accepted";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find(
-                  "simulation.constraint_solver: 'sparse' is not known (expected dense or chain)"),
+                  "simulation.constraint_solver: 'sparse' is not known (expected auto, dense or chain)"),
               std::string::npos)
         << e.what();
   }
