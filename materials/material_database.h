@@ -162,6 +162,9 @@ MaterialDatabase read_material_database(const std::string& materials_path = "",
 // a library is handed a database.
 const MaterialDatabase& default_material_database();
 std::shared_ptr<const MaterialDatabase> shared_default_material_database();
+// The same materials on the embedded Connex350 profile, loaded as that file says: the printer a J-series
+// voxel fin is compared with (the fastest fin a Connex lab prints of the same planform and gait).
+MaterialDatabase on_the_embedded_connex(const MaterialDatabase& db);
 // From documents() of another database (an MPI worker's copy of rank 0's).
 MaterialDatabase material_database_from_documents(const nlohmann::json& documents, const std::string& source);
 

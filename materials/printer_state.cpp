@@ -4,9 +4,12 @@
 
 #include "core/error.h"
 #include "core/files.h"
+#include "core/json_reader.h"
 #include "materials/material_database.h"
 
 namespace finforge {
+
+extern const char* const kEmbeddedPrinterJson;  // embedded_materials.cpp
 
 namespace {
 
@@ -106,6 +109,15 @@ std::vector<std::string> MaterialDatabase::resins_for(const Material& material) 
 
 std::string MaterialDatabase::loaded_text() const {
   return printer_.loaded_resins.empty() ? "any resin" : joined(printer_.loaded_resins, " + ");
+}
+
+// The embedded Connex350's file, read back: its materials are the caller's, its state the file's.
+MaterialDatabase on_the_embedded_connex(const MaterialDatabase& db) {
+  const nlohmann::json& d = db.documents();
+  if (!d.is_object() || !d.contains("materials")) return read_material_database();
+  return material_database_from_json(
+      d["materials"], "materials", parse_json_text(kEmbeddedPrinterJson, "connex350_printer.json (embedded)"),
+      "printer");
 }
 
 }  // namespace finforge

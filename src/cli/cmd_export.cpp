@@ -9,6 +9,7 @@
 #include "export/fin_export.h"
 #include "export/voxel_export.h"
 #include "export/voxel_levels.h"
+#include "export/voxel_part.h"
 #include "sim/design_io.h"
 #include "sim/simulation.h"
 
@@ -23,49 +24,30 @@ struct ExportArgs {
   DatabaseFlags database;
 };
 
-// The field's two resins must be loaded (the printer's state): the stack and the levels both print them.
-void check_voxel_resins(const FinDesign& design, const MaterialDatabase& db) {
-  for (const std::string& code : {design.fin.voxel_field.soft.code, design.fin.voxel_field.rigid.code})
-    db.check_jettable(db.at(code, "fin.voxel_field.resins"), "fin.voxel_field.resins");
-}
-
 // A voxel-graded design as a GrabCAD Voxel Print stack, read back and simulated as printed.
 int run_voxel_export(const ExportArgs& a, const MaterialDatabase& db, const TabDef& tab) {
-  const PrinterProfile& printer = db.printer();
-  if (!printer.voxel_print)
-    throw InputError(
-        "--format voxel: the printer '" + printer.name +
-        "' has no voxel printing (expected a J-series profile: --printer materials/j850_printer.json)");
+  check_voxel_printer(db.printer());
   if (a.design_files.size() != 1)
     throw InputError("designs: " + std::to_string(a.design_files.size()) +
                      " given with --format voxel (expected one)");
   const FinDesign design = read_design_file(a.design_files.front(), &db);
-  check_voxel_resins(design, db);
-  VoxelStackOptions o;
-  o.pitch_x_m = printer.voxel_x_m, o.pitch_y_m = printer.voxel_y_m, o.layer_m = printer.voxel_layer_m;
-  o.tab = tab;
-  o.printer_name = printer.name;
   const std::string out =
       !a.out.empty() ? a.out : std::filesystem::path(a.design_files.front()).stem().string() + "_voxels";
   if (std::filesystem::exists(out) && !std::filesystem::is_directory(out))
     throw InputError("--out: '" + out + "' is a file (expected a folder for the layer stack)");
-  const VoxelStackSummary s = export_voxel_stack(design, o, out);
-  const VoxelStackReadBack back = read_voxel_stack(out);
-  const double designed = simulate(make_model(design)).mean_speed_m_s * 100.0;
-  const double printed = simulate(make_model(design_from_stack(design, back))).mean_speed_m_s * 100.0;
-  // The same part as discrete levels, for a workflow without voxel printing.
-  const VoxelLevels levels = voxel_levels(design);
-  export_voxel_levels_3mf(levels, tab, (std::filesystem::path(out) / "levels.3mf").string());
-  const double levelled = simulate(make_model(levels.design)).mean_speed_m_s * 100.0;
+  const VoxelPart p = export_voxel_part(design, db, tab, out);
+  const VoxelStackSummary& s = p.stack;
+  const PrinterProfile& printer = db.printer();
   std::cout << "voxel stack: " << s.width_px << " x " << s.height_px << " px, " << s.layers << " layers of "
             << printer.voxel_layer_m * 1e6 << " um at " << printer.voxel_x_m * 1e6 << " x "
             << printer.voxel_y_m * 1e6 << " um\nrigid fraction as written: within "
-            << 100 * s.max_fraction_error << " % of the target in every one of " << o.chord_bins
-            << " chord bins\nread back: the fin as printed swims " << printed << " cm/s, the design "
-            << designed << " cm/s (" << 100 * (printed / designed - 1) << " %)\nas levels ("
-            << levels.design.fin.bands.size() << " bands, phi in steps of " << levels.step
-            << "): " << levelled << " cm/s (" << 100 * (levelled / designed - 1) << " %), levels.3mf\nwrote "
-            << out << "/{layer_0000.png .. layer_" << s.layers - 1 << ".png, manifest.json, levels.3mf}\n";
+            << 100 * s.max_fraction_error << " % of the target in every one of " << p.options.chord_bins
+            << " chord bins\nread back: the fin as printed swims " << p.printed_cm_s << " cm/s, the design "
+            << p.designed_cm_s << " cm/s (" << 100 * (p.printed_cm_s / p.designed_cm_s - 1)
+            << " %)\nas levels (" << p.level_bands << " bands, phi in steps of " << p.level_step
+            << "): " << p.levelled_cm_s << " cm/s (" << 100 * (p.levelled_cm_s / p.designed_cm_s - 1)
+            << " %), levels.3mf\nwrote " << out << "/{layer_0000.png .. layer_" << s.layers - 1
+            << ".png, manifest.json, levels.3mf}\n";
   return 0;
 }
 

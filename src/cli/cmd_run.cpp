@@ -1,3 +1,4 @@
+#include <filesystem>
 #include <iostream>
 #include <memory>
 
@@ -35,9 +36,13 @@ int run_run(const RunArgs& a) {
   for (const auto& w : r.warnings) std::cerr << "warning: " << w << '\n';
   std::cout << "stages run: " << r.stages_run.size()
             << ", skipped (done earlier): " << r.stages_skipped.size() << '\n'
-            << "printable design: " << a.out_dir << "/match/printable_design.json\n"
-            << "meshes: " << a.out_dir << "/export/{fin.stl,fin.3mf,trial_set.3mf} and per-material STLs\n"
-            << "trial sheet: " << a.out_dir << "/trials/sheet.html\n"
+            << "printable design: " << a.out_dir << "/match/printable_design.json\n";
+  if (std::filesystem::is_directory(std::filesystem::path(a.out_dir) / "export" / "voxel"))
+    std::cout << "voxel stack: " << a.out_dir << "/export/voxel/{layer_*.png,manifest.json}; its levels "
+              << a.out_dir << "/export/fin.3mf; the reference fin " << a.out_dir << "/export/reference.3mf\n";
+  else
+    std::cout << "meshes: " << a.out_dir << "/export/{fin.stl,fin.3mf,trial_set.3mf} and per-material STLs\n";
+  std::cout << "trial sheet: " << a.out_dir << "/trials/sheet.html\n"
             << "report: " << r.report_path << '\n';
   return 0;
 }

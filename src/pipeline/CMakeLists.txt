@@ -13,6 +13,7 @@ endforeach()
 file(READ ${FINFORGE_THREE_DIR}/three.min.js FINFORGE_THREE_JS)
 file(READ ${FINFORGE_THREE_DIR}/examples/js/controls/OrbitControls.js FINFORGE_ORBIT_CONTROLS_JS)
 configure_file(embedded_three.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/embedded_three.cpp @ONLY)
-add_library(finforge_pipeline pipeline.cpp pipeline_file.cpp pipeline_report.cpp fin_figures.cpp part_viewer.cpp
+add_library(finforge_pipeline pipeline.cpp pipeline_file.cpp pipeline_report.cpp pipeline_voxel.cpp fin_figures.cpp
+            part_viewer.cpp
             ${CMAKE_CURRENT_BINARY_DIR}/embedded_pipeline.cpp ${CMAKE_CURRENT_BINARY_DIR}/embedded_three.cpp)
 target_link_libraries(finforge_pipeline PUBLIC finforge_evolve finforge_materials finforge_export finforge_trials)

@@ -16,6 +16,7 @@
 #include "evolve/evolution_runner.h"
 #include "pipeline/number_text.h"
 #include "pipeline/pipeline_report.h"
+#include "pipeline/pipeline_voxel.h"
 #include "sim/design_io.h"
 #include "sim/root_strain.h"
 
@@ -175,6 +176,13 @@ void stage_match(const PipelineDef& p, const PipelineOptions& o, const fs::path&
                  std::vector<std::string>& warnings) {
   const MaterialDatabase& db = *p.database;
   const FinDesign best = read_design_file((dir / "evolve" / "best_design.json").string(), &db);
+  ProgressMeter meter("  match", "simulations",
+                      [&](const std::string& line, bool) { o.on_step_progress(line); });
+  const BatchProgress progress = std::ref(meter);
+  if (!best.fin.voxel_field.empty()) {
+    record_voxel_field(p, best, dir, o.on_step_progress ? &progress : nullptr);
+    return;
+  }
   if (is_graded(best.fin)) {
     record_graded_bands(db, best, dir);
     return;
@@ -182,9 +190,6 @@ void stage_match(const PipelineDef& p, const PipelineOptions& o, const fs::path&
   MatchReport report = rank_materials(db, best.fin.material.youngs_modulus_pa);
   MatchOptions options = p.match;
   options.threads = p.threads;
-  ProgressMeter meter("  match", "simulations",
-                      [&](const std::string& line, bool) { o.on_step_progress(line); });
-  const BatchProgress progress = std::ref(meter);
   if (o.on_step_progress) options.progress = &progress;
   predict_matches(db, best, options, report);
   if (!report.warning.empty()) warnings.push_back("match: " + report.warning);
@@ -226,6 +231,8 @@ void stage_match(const PipelineDef& p, const PipelineOptions& o, const fs::path&
 // blade is already mixed from (so that fin and tab share the printer's loaded resins).
 std::string tab_material_for(const MaterialDatabase& db, const FinDesign& printable, const ExportOptions& o,
                              std::vector<std::string>& warnings) {
+  // A voxel stack prints its tab in the field's rigid resin (export/voxel_export.h).
+  if (!printable.fin.voxel_field.empty()) return printable.fin.voxel_field.rigid.code;
   const std::string configured = tab_material(db, o).code;  // one the loaded resins jet
   const std::vector<const Material*> blade = blade_materials(db, printable);
   const auto with = [&](const Material* extra) {
@@ -318,11 +325,23 @@ void stage_export(const PipelineDef& p, const fs::path& dir, std::vector<std::st
   const FinDesign printable = read_design_file((dir / "match" / "printable_design.json").string(), &db);
   ExportOptions options = p.export_options;
   options.tab.material_code = tab_material_for(db, printable, options, warnings);
-  const FinDesign reference = reference_fin(p, printable, options.tab.material_code);
+  const bool voxel = !printable.fin.voxel_field.empty();
+  const FinDesign reference =
+      reference_fin(p, voxel ? rigid_stand_in(db, printable) : printable, options.tab.material_code);
   fs::create_directories(dir / "export");
   const auto keep = [&](const ExportSummary& s) {
     for (const auto& w : s.warnings) warnings.push_back("export: " + w);
   };
+  if (voxel) {  // a voxel print job of its own; the reference fin is a plain part
+    export_voxel_blade(p, printable, dir);
+    keep(export_3mf({reference}, options, db, (dir / "export" / "reference.3mf").string()));
+    write_design_file((dir / "export" / "reference_design.json").string(), reference);
+    warnings.push_back(
+        "export: the voxel fin prints as a GrabCAD Voxel Print job (export/voxel/, its "
+        "discrete levels in export/fin.3mf), the reference fin as a job of its own "
+        "(export/reference.3mf)");
+    return;
+  }
   keep(export_stl(printable, options, db, (dir / "export" / "fin.stl").string(), false));
   keep(export_3mf({printable}, options, db, (dir / "export" / "fin.3mf").string()));
   const std::vector<FinDesign> trial{printable, reference};

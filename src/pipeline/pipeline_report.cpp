@@ -13,6 +13,7 @@
 #include "pipeline/fin_figures.h"
 #include "pipeline/number_text.h"
 #include "pipeline/part_viewer.h"
+#include "pipeline/pipeline_voxel.h"
 #include "sim/design_io.h"
 #include "sim/root_strain.h"
 #include "sim/simulation.h"
@@ -42,15 +43,21 @@ std::string svg_image(const std::string& svg, const std::string& alt) {
 
 std::string design_rows(const FinDesign& d) {
   std::ostringstream o;
-  if (!d.fin.span_profile.empty() || d.fin.tip_thickness_m > 0 || d.fin.bands.size() > 1) {
+  const VoxelField& field = d.fin.voxel_field;
+  if (!d.fin.span_profile.empty() || d.fin.tip_thickness_m > 0 || d.fin.bands.size() > 1 || !field.empty()) {
     o << "<tr><td>chord, span (root &rarr; tip), thickness (root &rarr; tip)</td><td>"
       << num(d.fin.length_m * 100) << " cm, " << num(span_at(d.fin, 0.0) * 100) << " &rarr; "
       << num(span_at(d.fin, 1.0) * 100) << " cm, " << num(thickness_at(d.fin, 0.0) * 1e3) << " &rarr; "
       << num(thickness_at(d.fin, 1.0) * 1e3) << " mm</td></tr>"
-      << "<tr><td>bands</td><td>";
+      << "<tr><td>" << (field.empty() ? "bands" : "voxel field (rigid fraction at a chord fraction)")
+      << "</td><td>";
     for (const auto& b : d.fin.bands)
       o << xml_escape(b.material.code) << " (" << num(b.material.youngs_modulus_pa / 1e6) << " MPa) to "
         << num(b.end_fraction, 3) << "; ";
+    if (!field.empty()) o << xml_escape(field.soft.code + " + " + field.rigid.code) << ": ";
+    for (const FieldPoint& q : field.points)
+      o << num(q.rigid_fraction, 3) << " at " << num(q.chord_fraction, 3) << " ("
+        << num(blend_material(field, q.rigid_fraction).youngs_modulus_pa / 1e6, 3) << " MPa); ";
     o << "</td></tr><tr><td>stiffness K = 1 / &int; ds / EI</td><td>" << num(fin_stiffness(d.fin))
       << " N m</td></tr><tr><td>gait</td><td>" << num(d.gait.frequency_hz) << " Hz, &plusmn;"
       << num(d.gait.amplitude_rad * 180 / 3.141592653589793) << "&deg;</td></tr>";
@@ -142,7 +149,7 @@ namespace {
 
 // What the earlier stages wrote, read back: the report shows the files, not the in-memory state.
 struct StageOutputs {
-  nlohmann::json results, matches, plan;
+  nlohmann::json results, matches, plan, voxel_readback;
   FinDesign best, printable, reference;
 };
 
@@ -154,6 +161,9 @@ StageOutputs read_stage_outputs(const fs::path& dir, const MaterialCatalogue& db
   s.reference = read_design_file((dir / "export" / "reference_design.json").string(), &db);
   s.matches = parse_json_text(read_file(dir / "match" / "matches.json"), "matches.json");
   s.plan = parse_json_text(read_file(dir / "trials" / "plan.json"), "plan.json");
+  if (fs::exists(dir / "export" / "voxel_readback.json"))
+    s.voxel_readback =
+        parse_json_text(read_file(dir / "export" / "voxel_readback.json"), "voxel_readback.json");
   return s;
 }
 
@@ -190,6 +200,7 @@ std::string stiffness_profile_svg(const FinDef& fin) {
   static const std::vector<std::string> palette = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728",
                                                    "#9467bd", "#8c564b", "#e377c2", "#7f7f7f"};
   std::vector<PlotSeries> series;
+  if (!fin.voxel_field.empty()) return voxel_stiffness_profile_svg(fin);
   const std::vector<FinBand> bands = fin.bands.empty() ? std::vector<FinBand>{band_at(fin, 0.0)} : fin.bands;
   double start = 0.0;
   for (std::size_t b = 0; b < bands.size(); ++b) {
@@ -241,7 +252,7 @@ ReportFigures make_figures(const fs::path& dir, const FinDesign& printable, cons
   f.evolved_speed_cm_s = evolved_run.valid ? evolved_run.mean_speed_m_s * 100.0 : 0.0;
   fs::create_directories(dir / "report");
   if (!printable.fin.bands.empty() || !printable.fin.span_profile.empty() ||
-      printable.fin.tip_thickness_m > 0) {
+      printable.fin.tip_thickness_m > 0 || !printable.fin.voxel_field.empty()) {
     f.stiffness_svg = stiffness_profile_svg(printable.fin);
     write_file_atomically((dir / "report" / "stiffness_profile.svg").string(), f.stiffness_svg);
   }
@@ -369,6 +380,11 @@ void write_graded_bands(std::ostream& o, const StageOutputs& s, const ReportFigu
 }
 
 void write_matches(std::ostream& o, const StageOutputs& s, const ReportFigures& f) {
+  if (s.matches.value("voxel", false)) {
+    write_voxel_section(o, s.matches, s.voxel_readback,
+                        svg_image(f.stiffness_svg, "stiffness profile EI(s)"));
+    return;
+  }
   if (s.matches.value("graded", false)) {
     write_graded_bands(o, s, f);
     return;
