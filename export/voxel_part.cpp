@@ -13,17 +13,17 @@ void check_voxel_resins(const FinDesign& design, const MaterialDatabase& db) {
     db.check_jettable(db.at(code, "fin.voxel_field.resins"), "fin.voxel_field.resins");
 }
 
-void check_voxel_printer(const PrinterProfile& printer) {
+void check_voxel_printer(const PrinterProfile& printer, const std::string& field) {
   if (!printer.voxel_print)
     throw InputError(
-        "--format voxel: the printer '" + printer.name +
+        field + ": the printer '" + printer.name +
         "' has no voxel printing (expected a J-series profile: --printer materials/j850_printer.json)");
 }
 
 VoxelPart export_voxel_part(const FinDesign& design, const MaterialDatabase& db, const TabDef& tab,
-                            const std::string& dir) {
+                            const std::string& dir, const std::string& printer_field) {
   const PrinterProfile& printer = db.printer();
-  check_voxel_printer(printer);
+  check_voxel_printer(printer, printer_field);
   check_voxel_resins(design, db);
   VoxelPart part;
   VoxelStackOptions& o = part.options;

@@ -21,13 +21,14 @@ struct VoxelPart {
   double level_step = 0.0;  // the levels' step in rigid fraction
 };
 
-// InputError naming the field when the printer has no voxel printing or a field resin is not loaded.
+// InputError naming the field when the printer has no voxel printing (`printer_field`) or a field resin
+// is not loaded.
 // Writes DIR/layer_*.png, DIR/manifest.json and DIR/levels.3mf.
 VoxelPart export_voxel_part(const FinDesign& design, const MaterialDatabase& db, const TabDef& tab,
-                            const std::string& dir);
+                            const std::string& dir, const std::string& printer_field);
 
-// InputError unless the printer prints voxels (a J-series profile).
-void check_voxel_printer(const PrinterProfile& printer);
+// InputError naming `field` unless the printer prints voxels (a J-series profile).
+void check_voxel_printer(const PrinterProfile& printer, const std::string& field);
 
 // The field's two resins must be loaded (the printer's state): the stack and the levels both print them.
 void check_voxel_resins(const FinDesign& design, const MaterialDatabase& db);

@@ -26,7 +26,7 @@ struct ExportArgs {
 
 // A voxel-graded design as a GrabCAD Voxel Print stack, read back and simulated as printed.
 int run_voxel_export(const ExportArgs& a, const MaterialDatabase& db, const TabDef& tab) {
-  check_voxel_printer(db.printer());
+  check_voxel_printer(db.printer(), "--format voxel");
   if (a.design_files.size() != 1)
     throw InputError("designs: " + std::to_string(a.design_files.size()) +
                      " given with --format voxel (expected one)");
@@ -35,7 +35,7 @@ int run_voxel_export(const ExportArgs& a, const MaterialDatabase& db, const TabD
       !a.out.empty() ? a.out : std::filesystem::path(a.design_files.front()).stem().string() + "_voxels";
   if (std::filesystem::exists(out) && !std::filesystem::is_directory(out))
     throw InputError("--out: '" + out + "' is a file (expected a folder for the layer stack)");
-  const VoxelPart p = export_voxel_part(design, db, tab, out);
+  const VoxelPart p = export_voxel_part(design, db, tab, out, "--format voxel");
   const VoxelStackSummary& s = p.stack;
   const PrinterProfile& printer = db.printer();
   std::cout << "voxel stack: " << s.width_px << " x " << s.height_px << " px, " << s.layers << " layers of "

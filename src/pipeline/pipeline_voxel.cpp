@@ -49,6 +49,7 @@ nlohmann::json connex_comparison(const PipelineDef& p, const FinDesign& best, co
 void record_voxel_field(const PipelineDef& p, const FinDesign& best, const fs::path& dir,
                         const BatchProgress* progress) {
   const VoxelField& f = best.fin.voxel_field;
+  check_voxel_printer(p.database->printer(), "database.printer_file");  // before minutes of comparison
   check_voxel_resins(best, *p.database);
   const SimulationResult run = simulate(make_model(best));
   nlohmann::json j = {{"voxel", true},
@@ -70,7 +71,8 @@ void record_voxel_field(const PipelineDef& p, const FinDesign& best, const fs::p
 VoxelPart export_voxel_blade(const PipelineDef& p, const FinDesign& printable, const fs::path& dir) {
   TabDef tab = p.export_options.tab;
   tab.material_code = printable.fin.voxel_field.rigid.code;  // the stack prints its tab in the rigid resin
-  const VoxelPart part = export_voxel_part(printable, *p.database, tab, (dir / "export" / "voxel").string());
+  const VoxelPart part = export_voxel_part(printable, *p.database, tab, (dir / "export" / "voxel").string(),
+                                           "database.printer_file");
   fs::copy_file(dir / "export" / "voxel" / "levels.3mf", dir / "export" / "fin.3mf",
                 fs::copy_options::overwrite_existing);
   const nlohmann::json j = {
@@ -127,7 +129,8 @@ void write_voxel_section(std::ostream& o, const nlohmann::json& m, const nlohman
   if (plain > 0)
     o << " (the voxel fin " << (voxel >= plain ? "+" : "") << num(100 * (voxel / plain - 1), 3) << " %)";
   o << ". Both are mean speeds from rest on the evolution's chain at nominal moduli; the blend's own "
-       "uncertainty, chiefly its percolation threshold, is wider than that gap (docs/voxel-fins.md).</p>\n";
+       "uncertainty, chiefly its percolation threshold, can be wider than such a gap: `finforge simulate "
+       "match/printable_design.json --interval` gives its range (docs/voxel-fins.md).</p>\n";
   if (readback.is_null()) return;
   const double designed = readback["designed_cm_s"].get<double>();
   o << "<p>The stack (export/voxel/): " << readback["layers"] << " layers of " << readback["width_px"]
