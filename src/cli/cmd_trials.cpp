@@ -256,11 +256,14 @@ LabOptions lab_options(const TrialsArgs& a) {
   o.criterion = parse_next_criterion(a.criterion, "--criterion");
   for (const auto& f : split_list(a.frequencies))
     o.frequencies_hz.push_back(parse_quantity(f, Dimension::kFrequency, "--frequencies"));
+  for (const auto& t : split_list(a.thicknesses))
+    o.thicknesses_m.push_back(parse_quantity(t, Dimension::kLength, "--thicknesses"));
   return o;
 }
 
 int run_lab(const TrialsArgs& a) {
   LabOptions o = lab_options(a);
+  check_lab_options(o, *load_database(a.database));  // a bad option leaves no folder behind
   // The folder is taken before the labs run (minutes), not refused after them.
   std::optional<OutputFolderLock> lock;
   if (a.out != "trials") lock.emplace(a.out, "--out");
@@ -390,6 +393,8 @@ void register_lab(CLI::App& c, const std::shared_ptr<TrialsArgs>& a, int& status
                   "what each round fits: auto, auto+fin, drag+damping, ... [default: auto]");
   lab->add_option("--criterion", a->criterion, kCriterionHelp);
   lab->add_option("--frequencies", a->frequencies, kFrequenciesHelp);
+  lab->add_option("--thicknesses", a->thicknesses,
+                  "trials next's candidate thicknesses, e.g. 0.6mm,1mm,1.5mm,2mm [default: 1mm,1.5mm,2mm]");
   lab->add_option("--seed", a->seed, "first lab's seed [default: 1]");
   lab->add_option("--out", a->out, "folder for lab.json [default: none]");
   lab->add_option("--threads", a->threads, "worker threads [default: all cores]");

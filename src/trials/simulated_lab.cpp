@@ -128,21 +128,8 @@ std::vector<LabRound::HeldOut> held_out(Lab& lab, const FinDesign& model) {
   return out;
 }
 
-}  // namespace
-
-LabResult run_simulated_lab(const LabOptions& o, const MaterialDatabase& db) {
-  if (o.rounds < 0 || o.rounds > 5)
-    throw InputError("--rounds: " + std::to_string(o.rounds) + " is out of range (expected 0 .. 5)");
-  if (o.fins_per_round < 1 || o.fins_per_round > 10)
-    throw InputError("--fins: " + std::to_string(o.fins_per_round) + " is out of range (expected 1 .. 10)");
-  if (o.replicates < 2 || o.replicates > 100)
-    throw InputError("--replicates: " + std::to_string(o.replicates) +
-                     " is out of range (expected 2 .. 100)");
-  Lab lab{o, db, std::mt19937_64(o.seed), ThreadPool(resolve_thread_count(o.threads)), {}, {}, 0};
-  std::vector<FinDesign> six;
-  for (const auto& code : kSixFins) six.push_back(paper_fin(db, code));
-  if (o.converged) six = converged_for_the_tank(std::move(six), lab.pool);
-  lab.measure(six, kSixFins);
+// What each round's trials next is asked.
+NextOptions next_options_of(const LabOptions& o) {
   NextOptions next;
   next.fins = o.fins_per_round;
   next.resins = {"FLX980", "RGD835"};
@@ -152,6 +139,32 @@ LabResult run_simulated_lab(const LabOptions& o, const MaterialDatabase& db) {
   next.converged = o.converged;
   next.criterion = o.criterion;
   next.frequencies_hz = o.frequencies_hz;
+  next.thicknesses_m = o.thicknesses_m;
+  return next;
+}
+
+}  // namespace
+
+void check_lab_options(const LabOptions& o, const MaterialDatabase& db) {
+  if (o.rounds < 0 || o.rounds > 5)
+    throw InputError("--rounds: " + std::to_string(o.rounds) + " is out of range (expected 0 .. 5)");
+  if (o.fins_per_round < 1 || o.fins_per_round > 10)
+    throw InputError("--fins: " + std::to_string(o.fins_per_round) + " is out of range (expected 1 .. 10)");
+  if (o.replicates < 2 || o.replicates > 100)
+    throw InputError("--replicates: " + std::to_string(o.replicates) +
+                     " is out of range (expected 2 .. 100)");
+  // The candidates' thicknesses and frequencies: now, not after the first round's minutes.
+  printable_candidates(db, paper_fin(db, kSixFins.front()), next_options_of(o));
+}
+
+LabResult run_simulated_lab(const LabOptions& o, const MaterialDatabase& db) {
+  check_lab_options(o, db);
+  Lab lab{o, db, std::mt19937_64(o.seed), ThreadPool(resolve_thread_count(o.threads)), {}, {}, 0};
+  std::vector<FinDesign> six;
+  for (const auto& code : kSixFins) six.push_back(paper_fin(db, code));
+  NextOptions next = next_options_of(o);
+  if (o.converged) six = converged_for_the_tank(std::move(six), lab.pool);
+  lab.measure(six, kSixFins);
   LabResult result;
   for (int round = 0; round <= o.rounds; ++round) {
     Calibration c;

@@ -52,6 +52,7 @@ struct LabOptions {
   bool converged = false;  // the model predicts every fin on its converged chain (tank_resolution.h)
   NextCriterion criterion = NextCriterion::kPrediction;  // trials next's (next_fins.h)
   std::vector<double> frequencies_hz;  // trials next's candidates' gaits; empty: the paper's 0.9 Hz only
+  std::vector<double> thicknesses_m;   // trials next's candidates' thicknesses; empty: 1, 1.5 and 2 mm
   // Called after each round with the round (0 ..) and the true robot's runs so far: a lab takes a minute or
   // more, and says how far it is. Not owned; nullptr: silent.
   const std::function<void(int round, long simulations)>* on_round = nullptr;
@@ -95,6 +96,8 @@ struct LabResult {
 };
 
 LabResult run_simulated_lab(const LabOptions& options, const MaterialDatabase& db);
+// The options' InputErrors, naming the flag, before any simulation (run_simulated_lab() calls it too).
+void check_lab_options(const LabOptions& options, const MaterialDatabase& db);
 nlohmann::json lab_to_json(const LabOptions& options, const LabResult& result);
 
 }  // namespace finforge

@@ -124,7 +124,10 @@ INSTANTIATE_TEST_SUITE_P(
                               "--candidates " FINFORGE_SOURCE_DIR
                               "/examples/trials/paper_six_fins/1_flx980.json --measured " FINFORGE_SOURCE_DIR
                               "/examples/trials/paper_six_fins/plan/plan.json --out DIR/out",
-                              "--measured: all 1 candidates were swum already"}));
+                              "--measured: all 1 candidates were swum already"},
+                    // Refused before the lab's first round (minutes of simulation), not after it.
+                    BadTrials{"trials lab --thicknesses 0.3mm,1mm --out DIR/out",
+                              "--thicknesses: 0.3 mm does not print"}));
 
 }  // namespace
 }  // namespace finforge
