@@ -209,11 +209,9 @@ std::string interval_text(double value, double low, double high) {
   return text;
 }
 
-void print_lab(const std::string& arm, std::uint64_t seed, const LabResult& r) {
+void print_lab(const std::string& arm, std::uint64_t seed, const LabResult& r, int name_width) {
   for (std::size_t i = 0; i < r.rounds.size(); ++i) {
     const LabRound& x = r.rounds[i];
-    // The header's 22 columns, or the name and a space when longer (a candidate at a given frequency).
-    const int name_width = std::max<int>(22, static_cast<int>(x.best.size()) + 1);
     std::cout << std::left << std::setw(8) << arm << std::setw(6) << seed << std::setw(7) << i << std::setw(6)
               << x.fins_measured << std::setw(name_width) << x.best << std::fixed << std::setprecision(2)
               << std::setw(26) << interval_text(x.predicted_cm_s, x.low_cm_s, x.high_cm_s) << std::setw(8)
@@ -263,7 +261,10 @@ LabOptions lab_options(const TrialsArgs& a) {
 
 int run_lab(const TrialsArgs& a) {
   LabOptions o = lab_options(a);
-  check_lab_options(o, *load_database(a.database));  // a bad option leaves no folder behind
+  // A bad option leaves no folder behind; the best's column fits every candidate's name.
+  int name_width = 22;
+  for (const std::string& name : check_lab_options(o, *load_database(a.database)))
+    name_width = std::max(name_width, static_cast<int>(name.size()) + 2);
   // The folder is taken before the labs run (minutes), not refused after them.
   std::optional<OutputFolderLock> lock;
   if (a.out != "trials") lock.emplace(a.out, "--out");
@@ -281,8 +282,8 @@ int run_lab(const TrialsArgs& a) {
               << std::defaultfloat << '\n';
   };
   if (!a.quiet) o.on_round = &progress;
-  std::cout << "arm     seed  round  fins  predicted best        predicted cm/s (95 %)     true    error %  "
-               "print  covers  held-out  fitted\n";
+  std::cout << "arm     seed  round  fins  " << std::left << std::setw(name_width) << "predicted best"
+            << "predicted cm/s (95 %)     true    error %  print  covers  held-out  fitted\n";
   nlohmann::json all = nlohmann::json::array();
   std::optional<FinDesign> first_model;
   std::map<std::string, std::vector<double>> final_error, held_out_error;
@@ -295,7 +296,7 @@ int run_lab(const TrialsArgs& a) {
       o.random = arm == "random";
       const LabResult r = run_simulated_lab(o, *load_database(a.database));
       ++labs_done;
-      print_lab(arm, o.seed, r);
+      print_lab(arm, o.seed, r, name_width);
       all.push_back(lab_to_json(o, r));
       if (!first_model) first_model = r.final_model;
       final_error[arm].push_back(r.rounds.back().error_fraction());

@@ -145,7 +145,7 @@ NextOptions next_options_of(const LabOptions& o) {
 
 }  // namespace
 
-void check_lab_options(const LabOptions& o, const MaterialDatabase& db) {
+std::vector<std::string> check_lab_options(const LabOptions& o, const MaterialDatabase& db) {
   if (o.rounds < 0 || o.rounds > 5)
     throw InputError("--rounds: " + std::to_string(o.rounds) + " is out of range (expected 0 .. 5)");
   if (o.fins_per_round < 1 || o.fins_per_round > 10)
@@ -154,7 +154,10 @@ void check_lab_options(const LabOptions& o, const MaterialDatabase& db) {
     throw InputError("--replicates: " + std::to_string(o.replicates) +
                      " is out of range (expected 2 .. 100)");
   // The candidates' thicknesses and frequencies: now, not after the first round's minutes.
-  printable_candidates(db, paper_fin(db, kSixFins.front()), next_options_of(o));
+  std::vector<std::string> names;
+  for (const auto& c : printable_candidates(db, paper_fin(db, kSixFins.front()), next_options_of(o)))
+    names.push_back(c.name);
+  return names;
 }
 
 LabResult run_simulated_lab(const LabOptions& o, const MaterialDatabase& db) {

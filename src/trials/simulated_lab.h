@@ -97,7 +97,8 @@ struct LabResult {
 
 LabResult run_simulated_lab(const LabOptions& options, const MaterialDatabase& db);
 // The options' InputErrors, naming the flag, before any simulation (run_simulated_lab() calls it too).
-void check_lab_options(const LabOptions& options, const MaterialDatabase& db);
+// Returns the names trials next's candidates will have (a table's column is as wide as the longest).
+std::vector<std::string> check_lab_options(const LabOptions& options, const MaterialDatabase& db);
 nlohmann::json lab_to_json(const LabOptions& options, const LabResult& result);
 
 }  // namespace finforge
