@@ -112,7 +112,7 @@ struct SimulationDef {
                                // within 0.2 % of the 1 ms result: see tests/sim/simulation_accuracy_test)
   HydroDistribution hydro_distribution = HydroDistribution::kLumped;
   int steady_cycles = 3;  // whole tail-beat cycles at the end for the steady speed; >= 1
-  // 0: ODE's dense step (dWorldStep, the reference and the default); > 0: its iterative step
+  // 0: a direct step (constraint_solver's: ODE's dense one or the chain step); > 0: ODE's iterative step
   // (dWorldQuickStep) with this many SOR iterations, 1 .. 1000. Not a design-file key: `bench --design`
   // measured it far from the dense step on chains of 12 segments or more (docs/results.md).
   int solver_iterations = 0;
