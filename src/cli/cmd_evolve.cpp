@@ -13,6 +13,7 @@
 #include "core/error.h"
 #include "core/thread_pool.h"
 #include "evolve/evolution_runner.h"
+#include "evolve/experiment_algorithms.h"
 #include "evolve/run_merge.h"
 #include "sim/design_io.h"
 
@@ -77,9 +78,7 @@ int run_evolve(const EvolveArgs& a) {
   ExperimentDef e = read_experiment_file(a.experiment_file, load_database(a.database));
   // A flag given is used as given (0 or -1 included), and validate() names it when out of range.
   if (a.runs) e.runs = *a.runs;
-  if (a.generations) e.generations = *a.generations;
-  if (a.population) e.population = *a.population;
-  if (a.evaluations) e.evaluations = *a.evaluations;
+  apply_budget(e, {a.generations, a.population, a.evaluations}, "--");
   if (!a.seed.empty()) {
     std::uint64_t seed = 0;
     const auto [end, ec] = std::from_chars(a.seed.data(), a.seed.data() + a.seed.size(), seed);

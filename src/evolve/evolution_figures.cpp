@@ -12,6 +12,7 @@
 
 #include "core/json_reader.h"
 #include "core/svg_plot.h"
+#include "evolve/experiment_algorithms.h"
 
 namespace finforge {
 
@@ -26,7 +27,7 @@ struct ValueAxis {
 };
 
 ValueAxis value_axis(const ExperimentDef& e) {
-  if (e.algorithm == AlgorithmKind::kNsga2) {
+  if (e.objectives.size() > 1) {
     const ObjectiveInfo& first = objective_info(e.objectives.front());
     return {e.objectives.size(), first.maximise ? 1.0 : -1.0, first.axis_label, first.axis_scale};
   }
@@ -99,8 +100,7 @@ void write_evolution_figures(const ExperimentDef& e, const std::string& history_
   std::string line;
   std::getline(in, line);  // header
   const std::size_t n_genes = e.genes.size();
-  const int generations =
-      (e.algorithm == AlgorithmKind::kHillClimber ? e.evaluations - 1 : e.generations) + 1;
+  const int generations = generation_count(e) + 1;
   const ValueAxis axis = value_axis(e);
   const std::size_t n_values = axis.count;
   const double sense = axis.sense;
@@ -149,10 +149,10 @@ void write_evolution_figures(const ExperimentDef& e, const std::string& history_
     mean.x.push_back(g);
     mean.y.push_back(sense * m / counted * axis.scale);
   }
-  const bool hill = e.algorithm == AlgorithmKind::kHillClimber;
+  const bool hill = generation_unit(e) == "evaluation";  // one evaluation a step: no population mean
   PlotSpec convergence;
   convergence.title = "Convergence over " + std::to_string(e.runs) + " runs";
-  convergence.x_label = hill ? "evaluation" : "generation";
+  convergence.x_label = generation_unit(e);
   convergence.y_label = axis.label;
   convergence.series = {best};
   if (!hill) convergence.series.push_back(mean);

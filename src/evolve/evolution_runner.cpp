@@ -11,9 +11,9 @@
 #include "core/json_reader.h"
 #include "core/output_lock.h"
 #include "evolve/evolution_figures.h"
+#include "evolve/experiment_algorithms.h"
 #include "evolve/pareto_outputs.h"
 #include "optim/batch_evaluator.h"
-#include "optim/cmaes.h"
 #include "optim/lockstep.h"
 #include "sim/design_io.h"
 
@@ -128,7 +128,7 @@ void check_checkpoint_counts(const nlohmann::json& cp, const ExperimentDef& e, c
     }
   }
   // No more than the whole experiment plans (CMA-ES restarts double the population each time).
-  const long most = planned_evaluations(e) << std::min(e.restarts, 20);
+  const long most = most_evaluations(e);
   if (cp.at("evaluations").get<long>() > most)
     throw corrupt(std::to_string(cp.at("evaluations").get<long>()) + " evaluations (expected at most " +
                   std::to_string(most) + ", all the experiment plans)");
@@ -220,16 +220,6 @@ ExperimentDef as_reported(const ExperimentDef& e, const EvolutionResult& result,
   return e.refine.enabled() ? at_resolution(e, reported_segments(e, result, run)) : e;
 }
 
-// CMA-ES: where each run's strategy ended and why.
-nlohmann::json cmaes_summary(const Population& p, const std::vector<GeneBounds>& bounds) {
-  const CmaesSummary s = summarize_cmaes(p, bounds);
-  return {{"population", s.lambda},
-          {"restarts", s.restarts},
-          {"finished_early", s.finished},
-          {"last_stop", to_string(s.last_stop)},
-          {"step_fraction", s.sigma}};
-}
-
 void write_results(const ExperimentDef& e, const nlohmann::json& experiment_json,
                    const EvolutionResult& result, const Runs& runs, const ParetoLog* pareto,
                    const fs::path& dir, const nlohmann::json& array) {
@@ -245,8 +235,8 @@ void write_results(const ExperimentDef& e, const nlohmann::json& experiment_json
                            {"best_fitness_cm_s", run.best.evaluation.fitness},
                            {"best_valid", run.best.evaluation.valid},
                            {"best_genes", genes_to_json(e, run.best.genes)}});
-    if (e.algorithm == AlgorithmKind::kCmaes)
-      out["runs"].back()["cmaes"] = cmaes_summary(runs.lockstep[i].population, bounds);
+    const nlohmann::json state = algorithm_run_state(e, runs.lockstep[i].population, bounds);
+    if (!state.is_null()) out["runs"].back().update(state);
     if (e.refine.enabled()) out["runs"].back()["best_segments"] = reported_segments(e, result, run.run);
   }
   if (pareto != nullptr) pareto->finish(runs.lockstep, result.refined, out);
@@ -265,16 +255,11 @@ bool numbers(const nlohmann::json& list) {
          std::all_of(list.begin(), list.end(), [](const auto& v) { return v.is_number(); });
 }
 
-// CMA-ES: its strategy must decode; NSGA-II: the front files' sizes and the reference point.
+// The algorithm's own state in a population (CMA-ES: its strategy must decode).
 template <typename Corrupt>
 void check_strategy(const nlohmann::json& pop, const ExperimentDef& e, const Corrupt& corrupt) {
-  if (e.algorithm != AlgorithmKind::kCmaes) return;
-  const auto& strategy = pop.value("strategy", nlohmann::json());
-  if (!numbers(strategy)) throw corrupt("a CMA-ES run has no strategy");
-  Population probe;
-  probe.strategy = strategy.get<std::vector<double>>();
   try {
-    summarize_cmaes(probe, FinProblem(e).bounds());
+    check_algorithm_state(e, pop, FinProblem(e).bounds());
   } catch (const std::invalid_argument& err) {
     throw corrupt(err.what());
   }
@@ -317,7 +302,7 @@ void validate_checkpoint(const nlohmann::json& cp, const ExperimentDef& e, const
   if (!runs.is_array() || runs.size() != expected_runs)
     throw corrupt("runs: " + std::to_string(runs.is_array() ? runs.size() : 0) + " entries (expected " +
                   std::to_string(expected_runs) + ")");
-  if (e.algorithm == AlgorithmKind::kNsga2) {
+  if (multi_objective(e)) {  // the front files' sizes and the reference point
     const auto& p = cp.value("pareto", nlohmann::json());
     if (!p.is_object() || !p.value("fronts_bytes", nlohmann::json()).is_number_unsigned() ||
         !p.value("archive", nlohmann::json()).is_array() ||
@@ -349,8 +334,7 @@ void validate_checkpoint(const nlohmann::json& cp, const ExperimentDef& e, const
         throw corrupt("a member has no fitness");
       const auto& objectives = m.value("objectives", nlohmann::json::array());
       const bool valid = m.value("valid", false);
-      if (!numbers(objectives) ||
-          (e.algorithm == AlgorithmKind::kNsga2 && valid && objectives.size() != e.objectives.size()))
+      if (!numbers(objectives) || (multi_objective(e) && valid && objectives.size() != e.objectives.size()))
         throw corrupt("a member has not " + std::to_string(e.objectives.size()) + " numeric objectives");
     }
     check_strategy(pop, e, corrupt);

@@ -383,7 +383,7 @@ double speed_lower_bound_cm_s(const MaterialDatabase& db, const FinDesign& desig
 }  // namespace
 
 std::size_t FinProblem::objective_count() const {
-  return experiment_.algorithm == AlgorithmKind::kNsga2 ? experiment_.objectives.size() : 1;
+  return std::max<std::size_t>(1, experiment_.objectives.size());
 }
 
 Evaluation FinProblem::evaluate(const Genes& genes) const {

@@ -25,6 +25,7 @@
 //                                            // thickness the printer can make instead of a free modulus
 //   "materials": ["FLX9870-DM", ...],         // printable only: the choice (default: every printable one)
 //   "resins": ["FLX930", "RGD835"],          // shaped, graded fins: see graded_genome.h for their genes
+//   A key another algorithm reads is refused (ExperimentDef::algorithm holds the chosen one's settings).
 //   "refine": {"top": 3, "tolerance": 0.005, "max_segments": 48},  // converged figures (refinement.h)
 //   "design": { a design object, see design_io.h } or "design_file": "paper_fin.json" (relative to
 //             the experiment file)
@@ -35,17 +36,24 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "evolve/objectives.h"
 #include "evolve/refinement.h"
 #include "materials/material_database.h"
+#include "optim/cmaes.h"
+#include "optim/nsga2.h"
 #include "optim/optimizer.h"
 #include "sim/fin_design.h"
 
 namespace finforge {
 
-enum class AlgorithmKind { kHillClimber, kGenetic, kCmaes, kNsga2 };
+// Each algorithm's own settings, as its optimiser takes them (pagmo's model: an algorithm owns its
+// parameters, the experiment holds one of them). The hill climber's and the GA's per-gene variances are
+// the genes' mutation_variance, filled in by make_algorithm(). The order is the file names' order
+// (experiment_algorithms.cpp).
+using AlgorithmSettings = std::variant<HillClimberParams, GeneticParams, CmaesParams, Nsga2Params>;
 // kSpeedLowerBound: the low end of the steady speed's 95 % interval under the base design's calibration
 // (materials/speed_interval.h: its coefficients' uncertainty and model gap, the bound material's modulus
 // range, the printer's thickness error), so the winner is one the tank is likely to confirm.
@@ -68,25 +76,13 @@ const std::vector<std::string>& known_gene_names();
 
 struct ExperimentDef {
   std::string description;
-  AlgorithmKind algorithm = AlgorithmKind::kGenetic;
+  AlgorithmSettings algorithm = GeneticParams{};
   int runs = 1;            // independent replicates, >= 1
   std::uint64_t seed = 1;  // the experiment's seed; each run's seed derives from it
-  int evaluations = 100;   // hill climber
-  int population = 125;    // genetic, cmaes (lambda), nsga2
-  int generations = 100;
-  int tournament_size = 3;
-  double elite_fraction = 0.1;
-  double crossover_rate = 0.0;
-  double mutation_rate = 1.0;
-  BoundsRule bounds_rule = BoundsRule::kReflect;
-  double initial_step = 0.3;  // cmaes
-  int restarts = 0;
-  double tolerance_x = 1e-11;
-  double tolerance_fitness = 1e-12;
-  double crossover_eta = 20.0;  // nsga2
-  double mutation_eta = 20.0;
-  std::vector<ObjectiveKind> objectives;      // nsga2: two or more
-  std::vector<double> hypervolume_reference;  // nsga2, per objective in its units; empty: the default
+  // The problem's objectives when it has several (a multi-objective algorithm: nsga2, two or more);
+  // empty: the fitness is the one objective.
+  std::vector<ObjectiveKind> objectives;
+  std::vector<double> hypervolume_reference;  // per objective in its units; empty: the default
   FitnessKind fitness = FitnessKind::kMeanSpeed;
   std::vector<GeneDef> genes;
   double fixed_area_m2 = 0.0;  // > 0: height follows length

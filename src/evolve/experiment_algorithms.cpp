@@ -6,8 +6,6 @@
 #include <memory>
 
 #include "evolve/field_errors.h"
-#include "optim/cmaes.h"
-#include "optim/nsga2.h"
 
 namespace finforge {
 namespace {
@@ -15,14 +13,53 @@ namespace {
 using field_errors::reject;
 using field_errors::str;
 
-// Keys that only one algorithm reads are refused for the others, so a typo'd algorithm is caught.
-void only_for(JsonObjectReader& r, const ExperimentDef& e, AlgorithmKind kind,
-              const std::vector<std::string>& keys) {
-  if (e.algorithm == kind) return;
-  for (const auto& key : keys)
-    if (r.child(key) != nullptr)
-      throw InputError(r.field(key) + ": given for algorithm '" + algorithm_name(e.algorithm) +
-                       "' (expected only with " + algorithm_name(kind) + ")");
+template <class... F>
+struct Overloaded : F... {
+  using F::operator()...;
+};
+
+// The keys each algorithm reads, in the order of kAlgorithmNames: a key of another algorithm is refused,
+// so a setting that would do nothing (or a typo'd algorithm) is caught.
+const std::vector<std::vector<std::string>>& algorithm_keys() {
+  static const std::vector<std::vector<std::string>> keys = {
+      {"evaluations", "bounds_rule"},
+      {"population", "generations", "tournament_size", "elite_fraction", "crossover_rate", "mutation_rate",
+       "bounds_rule"},
+      {"population", "generations", "initial_step_fraction", "restarts", "tolerance_x_fraction",
+       "tolerance_fitness"},
+      {"population", "generations", "crossover_rate", "mutation_rate", "crossover_eta", "mutation_eta",
+       "objectives", "hypervolume_reference"}};
+  return keys;
+}
+
+const std::vector<std::string> kAlgorithmNames = {"hill_climber", "genetic", "cmaes", "nsga2"};
+
+// "cmaes", "hill_climber or genetic", "genetic, cmaes or nsga2": the algorithms that read `key`.
+std::string readers_of(const std::string& key) {
+  std::vector<std::string> names;
+  for (std::size_t i = 0; i < kAlgorithmNames.size(); ++i) {
+    const auto& keys = algorithm_keys()[i];
+    if (std::find(keys.begin(), keys.end(), key) != keys.end()) names.push_back(kAlgorithmNames[i]);
+  }
+  std::string out;
+  for (std::size_t i = 0; i < names.size(); ++i)
+    out += (i == 0 ? "" : i + 1 == names.size() ? " or " : ", ") + names[i];
+  return out;
+}
+
+void refuse_other_algorithms_keys(JsonObjectReader& r, const ExperimentDef& e) {
+  const auto& own = algorithm_keys()[e.algorithm.index()];
+  for (const auto& keys : algorithm_keys())
+    for (const auto& key : keys)
+      if (std::find(own.begin(), own.end(), key) == own.end() && r.child(key) != nullptr)
+        throw InputError(r.field(key) + ": given for algorithm '" + algorithm_name(e.algorithm) +
+                         "' (expected only with " + readers_of(key) + ")");
+}
+
+void read_bounds_rule(JsonObjectReader& r, BoundsRule& rule) {
+  read_choice<BoundsRule>(r, "bounds_rule",
+                          {{"reflect", BoundsRule::kReflect}, {"clamp", BoundsRule::kClamp}},
+                          "reflect or clamp", rule);
 }
 
 void read_objectives(JsonObjectReader& r, ExperimentDef& e) {
@@ -50,109 +87,204 @@ void read_objectives(JsonObjectReader& r, ExperimentDef& e) {
   ref.reject_unknown_keys();
 }
 
+// Each algorithm's keys; the defaults that depend on the genome (CMA-ES's lambda, NSGA-II's mutation
+// rate) are resolved here, so that files and checkpoints state what ran.
+void read_settings(JsonObjectReader& r, HillClimberParams& p, int) {
+  r.integer("evaluations", p.evaluations);
+  read_bounds_rule(r, p.bounds_rule);
+}
+
+void read_settings(JsonObjectReader& r, GeneticParams& p, int) {
+  r.integer("population", p.population);
+  r.integer("generations", p.generations);
+  r.integer("tournament_size", p.tournament_size);
+  r.number("elite_fraction", p.elite_fraction);
+  r.number("crossover_rate", p.crossover_rate);
+  r.number("mutation_rate", p.mutation_rate);
+  read_bounds_rule(r, p.bounds_rule);
+}
+
+void read_settings(JsonObjectReader& r, CmaesParams& p, int genes) {
+  p.population = default_cmaes_population(genes);
+  r.integer("population", p.population);
+  r.integer("generations", p.generations);
+  r.number("initial_step_fraction", p.initial_step);
+  r.integer("restarts", p.max_restarts);
+  r.number("tolerance_x_fraction", p.tolerance_x);
+  r.number("tolerance_fitness", p.tolerance_fun);
+}
+
+void read_settings(JsonObjectReader& r, Nsga2Params& p, int genes) {
+  p.mutation_rate = 1.0 / genes;
+  r.integer("population", p.population);
+  r.integer("generations", p.generations);
+  r.number("crossover_rate", p.crossover_rate);
+  r.number("mutation_rate", p.mutation_rate);
+  r.number("crossover_eta", p.crossover_eta);
+  r.number("mutation_eta", p.mutation_eta);
+}
+
+void check_population(int population, int generations, int min_population) {
+  if (population < min_population || population > 100000)
+    reject("population", std::to_string(population), std::to_string(min_population) + " .. 100000");
+  if (generations < 0 || generations > 100000)
+    reject("generations", std::to_string(generations), "0 .. 100000");
+}
+
+void check_rate(const char* key, double rate) {
+  if (!(rate >= 0 && rate <= 1)) reject(key, str(rate), "0 .. 1");
+}
+
+void check(const HillClimberParams& p) {
+  if (p.evaluations < 1 || p.evaluations > 10000000)
+    reject("evaluations", std::to_string(p.evaluations), "1 .. 10000000");
+}
+
+void check(const GeneticParams& p) {
+  check_population(p.population, p.generations, 2);
+  if (p.tournament_size < 1 || p.tournament_size > p.population)
+    reject("tournament_size", std::to_string(p.tournament_size), "1 .. population");
+  if (!(p.elite_fraction >= 0 && p.elite_fraction < 1))
+    reject("elite_fraction", str(p.elite_fraction), "0 .. <1");
+  check_rate("crossover_rate", p.crossover_rate);
+  check_rate("mutation_rate", p.mutation_rate);
+}
+
+void check(const CmaesParams& p) {
+  check_population(p.population, p.generations, 2);
+  if (!(p.initial_step > 0 && p.initial_step <= 1))
+    reject("initial_step_fraction", str(p.initial_step), "> 0 and <= 1 (a fraction of each gene's range)");
+  if (p.max_restarts < 0 || p.max_restarts > 20)
+    reject("restarts", std::to_string(p.max_restarts), "0 .. 20");
+  if (!(p.tolerance_x > 0 && p.tolerance_x < 1))
+    reject("tolerance_x_fraction", str(p.tolerance_x), "> 0 and < 1");
+  if (!(p.tolerance_fun >= 0)) reject("tolerance_fitness", str(p.tolerance_fun), ">= 0");
+}
+
+void check(const Nsga2Params& p) {
+  check_population(p.population, p.generations, 4);
+  check_rate("crossover_rate", p.crossover_rate);
+  check_rate("mutation_rate", p.mutation_rate);
+  for (const auto& [key, eta] :
+       {std::pair{"crossover_eta", p.crossover_eta}, {"mutation_eta", p.mutation_eta}})
+    if (!(eta >= 0 && eta <= 1000)) reject(key, str(eta), "0 .. 1000");
+}
+
+void write(const HillClimberParams& p, nlohmann::json& j) {
+  j["evaluations"] = p.evaluations;
+  j["bounds_rule"] = p.bounds_rule == BoundsRule::kReflect ? "reflect" : "clamp";
+}
+
+void write(const GeneticParams& p, nlohmann::json& j) {
+  j["population"] = p.population;
+  j["generations"] = p.generations;
+  j["tournament_size"] = p.tournament_size;
+  j["elite_fraction"] = p.elite_fraction;
+  j["crossover_rate"] = p.crossover_rate;
+  j["mutation_rate"] = p.mutation_rate;
+  j["bounds_rule"] = p.bounds_rule == BoundsRule::kReflect ? "reflect" : "clamp";
+}
+
+void write(const CmaesParams& p, nlohmann::json& j) {
+  j["population"] = p.population;
+  j["generations"] = p.generations;
+  j["initial_step_fraction"] = p.initial_step;
+  j["restarts"] = p.max_restarts;
+  j["tolerance_x_fraction"] = p.tolerance_x;
+  j["tolerance_fitness"] = p.tolerance_fun;
+}
+
+void write(const Nsga2Params& p, nlohmann::json& j) {
+  j["population"] = p.population;
+  j["generations"] = p.generations;
+  j["crossover_rate"] = p.crossover_rate;
+  j["mutation_rate"] = p.mutation_rate;
+  j["crossover_eta"] = p.crossover_eta;
+  j["mutation_eta"] = p.mutation_eta;
+}
+
+void write_objectives(const ExperimentDef& e, nlohmann::json& j) {
+  j["objectives"] = nlohmann::json::array();
+  nlohmann::json reference = nlohmann::json::object();
+  for (std::size_t i = 0; i < e.objectives.size(); ++i) {
+    j["objectives"].push_back(objective_info(e.objectives[i]).name);
+    if (i < e.hypervolume_reference.size() && !std::isnan(e.hypervolume_reference[i]))
+      reference[objective_info(e.objectives[i]).name] = e.hypervolume_reference[i];
+  }
+  if (!reference.empty()) j["hypervolume_reference"] = reference;
+}
+
+// Members a run holds at once, and evaluations it plans (elites are carried, not re-evaluated).
+double members_per_run(const AlgorithmSettings& a) {
+  return std::visit(Overloaded{[](const HillClimberParams&) { return 1.0; },
+                               [](const auto& p) { return static_cast<double>(p.population); }},
+                    a);
+}
+
+long evaluations_per_run(const AlgorithmSettings& a) {
+  return std::visit(
+      Overloaded{[](const HillClimberParams& p) { return static_cast<long>(p.evaluations); },
+                 [](const GeneticParams& p) {
+                   const long elites = elite_count(p.elite_fraction, p.population);
+                   return p.population + static_cast<long>(p.generations) * (p.population - elites);
+                 },
+                 [](const auto& p) { return static_cast<long>(p.population) * (p.generations + 1L); }},
+      a);
+}
+
 }  // namespace
 
-std::string algorithm_name(AlgorithmKind kind) {
-  switch (kind) {
-    case AlgorithmKind::kHillClimber:
-      return "hill_climber";
-    case AlgorithmKind::kGenetic:
-      return "genetic";
-    case AlgorithmKind::kCmaes:
-      return "cmaes";
-    case AlgorithmKind::kNsga2:
-      return "nsga2";
+std::string algorithm_name(const AlgorithmSettings& algorithm) {
+  return kAlgorithmNames[algorithm.index()];
+}
+
+AlgorithmSettings default_algorithm_settings(const std::string& name) {
+  if (name == "hill_climber") return HillClimberParams{};
+  if (name == "cmaes") return CmaesParams{};
+  if (name == "nsga2") {
+    Nsga2Params p;
+    p.generations = 100;  // the experiment file's default for every population-based algorithm
+    return p;
   }
-  return "genetic";
+  return GeneticParams{};
 }
 
 void read_algorithm_settings(JsonObjectReader& r, ExperimentDef& e) {
-  read_choice<AlgorithmKind>(r, "algorithm",
-                             {{"hill_climber", AlgorithmKind::kHillClimber},
-                              {"genetic", AlgorithmKind::kGenetic},
-                              {"cmaes", AlgorithmKind::kCmaes},
-                              {"nsga2", AlgorithmKind::kNsga2}},
-                             "hill_climber, genetic, cmaes or nsga2", e.algorithm);
-  only_for(r, e, AlgorithmKind::kCmaes,
-           {"initial_step_fraction", "restarts", "tolerance_x_fraction", "tolerance_fitness"});
-  only_for(r, e, AlgorithmKind::kNsga2,
-           {"crossover_eta", "mutation_eta", "objectives", "hypervolume_reference"});
-  const bool modern = e.algorithm == AlgorithmKind::kCmaes || e.algorithm == AlgorithmKind::kNsga2;
-  if (modern && r.child("bounds_rule") != nullptr)
-    throw InputError(r.field("bounds_rule") + ": given for algorithm '" + algorithm_name(e.algorithm) +
-                     "' (expected only with hill_climber or genetic; " + algorithm_name(e.algorithm) +
-                     " handles bounds itself)");
-  r.integer("evaluations", e.evaluations);
-  const bool has_population = r.integer("population", e.population);
-  r.integer("generations", e.generations);
-  r.integer("tournament_size", e.tournament_size);
-  r.number("elite_fraction", e.elite_fraction);
-  const bool has_crossover = r.number("crossover_rate", e.crossover_rate);
-  const bool has_mutation = r.number("mutation_rate", e.mutation_rate);
-  read_choice<BoundsRule>(r, "bounds_rule",
-                          {{"reflect", BoundsRule::kReflect}, {"clamp", BoundsRule::kClamp}},
-                          "reflect or clamp", e.bounds_rule);
-  r.number("initial_step_fraction", e.initial_step);
-  r.integer("restarts", e.restarts);
-  r.number("tolerance_x_fraction", e.tolerance_x);
-  r.number("tolerance_fitness", e.tolerance_fitness);
-  r.number("crossover_eta", e.crossover_eta);
-  r.number("mutation_eta", e.mutation_eta);
-  read_objectives(r, e);
+  std::string name = algorithm_name(e.algorithm);
+  if (r.string("algorithm", name) &&
+      std::find(kAlgorithmNames.begin(), kAlgorithmNames.end(), name) == kAlgorithmNames.end())
+    throw InputError(r.field("algorithm") + ": '" + name +
+                     "' is not known (expected hill_climber, genetic, cmaes or nsga2)");
+  e.algorithm = default_algorithm_settings(name);
+  refuse_other_algorithms_keys(r, e);
   const int genes = std::max<int>(1, static_cast<int>(e.genes.size()));
-  if (e.algorithm == AlgorithmKind::kCmaes && !has_population) e.population = default_cmaes_population(genes);
-  if (e.algorithm == AlgorithmKind::kNsga2) {
-    if (!has_population) e.population = 40;
-    if (!has_crossover) e.crossover_rate = 0.9;
-    if (!has_mutation) e.mutation_rate = 1.0 / genes;
-  }
+  std::visit([&](auto& p) { read_settings(r, p, genes); }, e.algorithm);
+  if (std::holds_alternative<Nsga2Params>(e.algorithm)) read_objectives(r, e);
 }
 
 void validate_algorithm_settings(const ExperimentDef& e) {
-  if (e.algorithm == AlgorithmKind::kHillClimber && (e.evaluations < 1 || e.evaluations > 10000000))
-    reject("evaluations", std::to_string(e.evaluations), "1 .. 10000000");
-  if (e.algorithm != AlgorithmKind::kHillClimber) {
-    const int min_population = e.algorithm == AlgorithmKind::kNsga2 ? 4 : 2;
-    if (e.population < min_population || e.population > 100000)
-      reject("population", std::to_string(e.population), std::to_string(min_population) + " .. 100000");
-    if (e.generations < 0 || e.generations > 100000)
-      reject("generations", std::to_string(e.generations), "0 .. 100000");
-  }
-  if (e.algorithm == AlgorithmKind::kGenetic && (e.tournament_size < 1 || e.tournament_size > e.population))
-    reject("tournament_size", std::to_string(e.tournament_size), "1 .. population");
-  if (!(e.elite_fraction >= 0 && e.elite_fraction < 1))
-    reject("elite_fraction", str(e.elite_fraction), "0 .. <1");
-  if (!(e.crossover_rate >= 0 && e.crossover_rate <= 1))
-    reject("crossover_rate", str(e.crossover_rate), "0 .. 1");
-  if (!(e.mutation_rate >= 0 && e.mutation_rate <= 1))
-    reject("mutation_rate", str(e.mutation_rate), "0 .. 1");
-  if (!(e.initial_step > 0 && e.initial_step <= 1))
-    reject("initial_step_fraction", str(e.initial_step), "> 0 and <= 1 (a fraction of each gene's range)");
-  if (e.restarts < 0 || e.restarts > 20) reject("restarts", std::to_string(e.restarts), "0 .. 20");
-  if (!(e.tolerance_x > 0 && e.tolerance_x < 1))
-    reject("tolerance_x_fraction", str(e.tolerance_x), "> 0 and < 1");
-  if (!(e.tolerance_fitness >= 0)) reject("tolerance_fitness", str(e.tolerance_fitness), ">= 0");
-  for (const auto& [key, eta] :
-       {std::pair{"crossover_eta", e.crossover_eta}, {"mutation_eta", e.mutation_eta}})
-    if (!(eta >= 0 && eta <= 1000)) reject(key, str(eta), "0 .. 1000");
-  if (e.algorithm == AlgorithmKind::kNsga2 && (e.objectives.size() < 2 || e.objectives.size() > 6))
+  std::visit([](const auto& p) { check(p); }, e.algorithm);
+  const bool multi = std::holds_alternative<Nsga2Params>(e.algorithm);
+  if (multi && (e.objectives.size() < 2 || e.objectives.size() > 6))
     reject("objectives", std::to_string(e.objectives.size()) + " objectives",
            "2 .. 6 for nsga2, from: " + objective_names());
+  if (!multi && !e.objectives.empty())
+    throw InputError("objectives: given for algorithm '" + algorithm_name(e.algorithm) +
+                     "' (expected only with nsga2: the others maximise the fitness)");
   const bool worst_case = std::find(e.objectives.begin(), e.objectives.end(),
                                     ObjectiveKind::kWorstCaseSpeed) != e.objectives.end();
   if (worst_case && !e.printable && e.band_materials.empty())
     throw InputError(
         "objectives: 'worst_case_speed' needs \"printable\": true or graded bands (expected material genes: "
-        "the "
-        "worst case is taken over each material's modulus range)");
-  const double per_run = e.algorithm == AlgorithmKind::kHillClimber ? 1.0 : e.population;
-  if (e.runs * per_run > 1e6)
+        "the worst case is taken over each material's modulus range)");
+  if (e.runs * members_per_run(e.algorithm) > 1e6)
     reject("runs", std::to_string(e.runs),
            "runs x population <= 1000000, the members held in memory at once");
   const double planned =
-      static_cast<double>(e.runs) * (e.algorithm == AlgorithmKind::kHillClimber
-                                         ? e.evaluations
-                                         : static_cast<double>(e.population) * (e.generations + 1.0));
+      static_cast<double>(e.runs) *
+      std::visit(Overloaded{[](const HillClimberParams& p) { return 1.0 * p.evaluations; },
+                            [](const auto& p) { return p.population * (p.generations + 1.0); }},
+                 e.algorithm);
   if (planned > 1e8)
     throw InputError(
         "experiment: " + str(planned) +
@@ -162,92 +294,90 @@ void validate_algorithm_settings(const ExperimentDef& e) {
 
 void write_algorithm_settings(const ExperimentDef& e, nlohmann::json& j) {
   j["algorithm"] = algorithm_name(e.algorithm);
-  switch (e.algorithm) {
-    case AlgorithmKind::kHillClimber:
-      j["evaluations"] = e.evaluations;
-      break;
-    case AlgorithmKind::kGenetic:
-      j["population"] = e.population;
-      j["generations"] = e.generations;
-      j["tournament_size"] = e.tournament_size;
-      j["elite_fraction"] = e.elite_fraction;
-      j["crossover_rate"] = e.crossover_rate;
-      j["mutation_rate"] = e.mutation_rate;
-      break;
-    case AlgorithmKind::kCmaes:
-      j["population"] = e.population;
-      j["generations"] = e.generations;
-      j["initial_step_fraction"] = e.initial_step;
-      j["restarts"] = e.restarts;
-      j["tolerance_x_fraction"] = e.tolerance_x;
-      j["tolerance_fitness"] = e.tolerance_fitness;
-      break;
-    case AlgorithmKind::kNsga2: {
-      j["population"] = e.population;
-      j["generations"] = e.generations;
-      j["crossover_rate"] = e.crossover_rate;
-      j["mutation_rate"] = e.mutation_rate;
-      j["crossover_eta"] = e.crossover_eta;
-      j["mutation_eta"] = e.mutation_eta;
-      j["objectives"] = nlohmann::json::array();
-      nlohmann::json reference = nlohmann::json::object();
-      for (std::size_t i = 0; i < e.objectives.size(); ++i) {
-        j["objectives"].push_back(objective_info(e.objectives[i]).name);
-        if (i < e.hypervolume_reference.size() && !std::isnan(e.hypervolume_reference[i]))
-          reference[objective_info(e.objectives[i]).name] = e.hypervolume_reference[i];
-      }
-      if (!reference.empty()) j["hypervolume_reference"] = reference;
-      break;
-    }
-  }
-  if (e.algorithm == AlgorithmKind::kHillClimber || e.algorithm == AlgorithmKind::kGenetic)
-    j["bounds_rule"] = e.bounds_rule == BoundsRule::kReflect ? "reflect" : "clamp";
+  std::visit([&](const auto& p) { write(p, j); }, e.algorithm);
+  if (std::holds_alternative<Nsga2Params>(e.algorithm)) write_objectives(e, j);
+}
+
+void apply_budget(ExperimentDef& e, const AlgorithmBudget& budget, const std::string& flag_prefix) {
+  const auto refuse = [&](const char* key) {
+    throw InputError(flag_prefix + key + ": given for algorithm '" + algorithm_name(e.algorithm) +
+                     "' (expected only with " + readers_of(key) + ")");
+  };
+  std::visit(Overloaded{[&](HillClimberParams& p) {
+                          if (budget.generations) refuse("generations");
+                          if (budget.population) refuse("population");
+                          if (budget.evaluations) p.evaluations = *budget.evaluations;
+                        },
+                        [&](auto& p) {
+                          if (budget.evaluations) refuse("evaluations");
+                          if (budget.generations) p.generations = *budget.generations;
+                          if (budget.population) p.population = *budget.population;
+                        }},
+             e.algorithm);
 }
 
 std::unique_ptr<Algorithm> make_algorithm(const ExperimentDef& e, int run) {
   const std::uint64_t seed = derive_run_seed(e.seed, run);
   std::vector<double> variance;
   for (const auto& g : e.genes) variance.push_back(g.mutation_variance);
-  switch (e.algorithm) {
-    case AlgorithmKind::kHillClimber:
-      return std::make_unique<HillClimber>(HillClimberParams{e.evaluations, variance, e.bounds_rule}, seed);
-    case AlgorithmKind::kCmaes:
-      return std::make_unique<Cmaes>(CmaesParams{e.population, e.generations, e.initial_step, e.restarts,
-                                                 e.tolerance_x, e.tolerance_fitness},
-                                     seed);
-    case AlgorithmKind::kNsga2:
-      return std::make_unique<Nsga2>(Nsga2Params{e.population, e.generations, e.crossover_rate,
-                                                 e.crossover_eta, e.mutation_eta, e.mutation_rate},
-                                     seed);
-    case AlgorithmKind::kGenetic:
-      break;
-  }
-  GeneticParams p;
-  p.population = e.population;
-  p.generations = e.generations;
-  p.tournament_size = e.tournament_size;
-  p.elite_fraction = e.elite_fraction;
-  p.crossover_rate = e.crossover_rate;
-  p.mutation_rate = e.mutation_rate;
-  p.mutation_variance = variance;
-  p.bounds_rule = e.bounds_rule;
-  return std::make_unique<GeneticAlgorithm>(p, seed);
+  return std::visit(Overloaded{[&](HillClimberParams p) -> std::unique_ptr<Algorithm> {
+                                 p.step_variance = variance;
+                                 return std::make_unique<HillClimber>(std::move(p), seed);
+                               },
+                               [&](GeneticParams p) -> std::unique_ptr<Algorithm> {
+                                 p.mutation_variance = variance;
+                                 return std::make_unique<GeneticAlgorithm>(std::move(p), seed);
+                               },
+                               [&](const CmaesParams& p) -> std::unique_ptr<Algorithm> {
+                                 return std::make_unique<Cmaes>(p, seed);
+                               },
+                               [&](const Nsga2Params& p) -> std::unique_ptr<Algorithm> {
+                                 return std::make_unique<Nsga2>(p, seed);
+                               }},
+                    e.algorithm);
 }
 
 long planned_evaluations(const ExperimentDef& e) {
-  const long runs = e.runs;
-  switch (e.algorithm) {
-    case AlgorithmKind::kHillClimber:
-      return runs * e.evaluations;
-    case AlgorithmKind::kGenetic: {
-      const long elites = elite_count(e.elite_fraction, e.population);
-      return runs * (e.population + static_cast<long>(e.generations) * (e.population - elites));
-    }
-    case AlgorithmKind::kCmaes:
-    case AlgorithmKind::kNsga2:
-      break;
-  }
-  return runs * e.population * (e.generations + 1L);
+  return e.runs * evaluations_per_run(e.algorithm);
+}
+
+long most_evaluations(const ExperimentDef& e) {
+  const auto* cmaes = std::get_if<CmaesParams>(&e.algorithm);
+  return planned_evaluations(e) << (cmaes != nullptr ? std::min(cmaes->max_restarts, 20) : 0);
+}
+
+int generation_count(const ExperimentDef& e) {
+  return std::visit(Overloaded{[](const HillClimberParams& p) { return p.evaluations - 1; },
+                               [](const auto& p) { return p.generations; }},
+                    e.algorithm);
+}
+
+std::string generation_unit(const ExperimentDef& e) {
+  return std::holds_alternative<HillClimberParams>(e.algorithm) ? "evaluation" : "generation";
+}
+
+nlohmann::json algorithm_run_state(const ExperimentDef& e, const Population& p,
+                                   const std::vector<GeneBounds>& bounds) {
+  if (!std::holds_alternative<CmaesParams>(e.algorithm)) return nullptr;
+  const CmaesSummary s = summarize_cmaes(p, bounds);
+  return {{"cmaes",
+           {{"population", s.lambda},
+            {"restarts", s.restarts},
+            {"finished_early", s.finished},
+            {"last_stop", to_string(s.last_stop)},
+            {"step_fraction", s.sigma}}}};
+}
+
+void check_algorithm_state(const ExperimentDef& e, const nlohmann::json& population,
+                           const std::vector<GeneBounds>& bounds) {
+  if (!std::holds_alternative<CmaesParams>(e.algorithm)) return;
+  const auto& strategy = population.value("strategy", nlohmann::json());
+  if (!strategy.is_array() ||
+      !std::all_of(strategy.begin(), strategy.end(), [](const auto& v) { return v.is_number(); }))
+    throw std::invalid_argument("a CMA-ES run has no strategy");
+  Population probe;
+  probe.strategy = strategy.get<std::vector<double>>();
+  summarize_cmaes(probe, bounds);
 }
 
 }  // namespace finforge

@@ -33,18 +33,20 @@ std::pair<long, double> run_until(const ExperimentDef& e, double target, long bu
 }
 
 ExperimentDef as_cmaes(ExperimentDef e, int restarts, double tolerance_x) {
-  e.algorithm = AlgorithmKind::kCmaes;
-  e.population = default_cmaes_population(static_cast<int>(e.genes.size()));
-  e.initial_step = 0.3;
-  e.restarts = restarts;
-  e.tolerance_x = tolerance_x;
-  e.generations = 100000;  // the budget stops it
+  CmaesParams p;
+  p.population = default_cmaes_population(static_cast<int>(e.genes.size()));
+  p.initial_step = 0.3;
+  p.max_restarts = restarts;
+  p.tolerance_x = tolerance_x;
+  p.generations = 100000;  // the budget stops it
+  e.algorithm = p;
   return e;
 }
 
 ExperimentDef as_hill_climber(ExperimentDef e, long budget) {
-  e.algorithm = AlgorithmKind::kHillClimber;
-  e.evaluations = static_cast<int>(budget);
+  HillClimberParams p;
+  p.evaluations = static_cast<int>(budget);
+  e.algorithm = p;
   return e;
 }
 

@@ -31,9 +31,7 @@ struct Overrides {
 // The CLI's `evolve` flags on top of the file, then the file's own checks (which name the field).
 void apply(const Overrides& o, ExperimentDef& e) {
   if (o.runs) e.runs = *o.runs;
-  if (o.generations) e.generations = *o.generations;
-  if (o.population) e.population = *o.population;
-  if (o.evaluations) e.evaluations = *o.evaluations;
+  apply_budget(e, {o.generations, o.population, o.evaluations}, "");
   if (o.seed) e.seed = *o.seed;
   if (!o.design.is_none()) e.design = to_design(o.design, "design", e.database.get());
   validate(e);

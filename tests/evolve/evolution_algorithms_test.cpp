@@ -9,6 +9,7 @@
 #include "core/json_reader.h"
 #include "evolve/evolution_runner.h"
 #include "evolve/evolution_test_support.h"
+#include "evolve/experiment_algorithms.h"
 #include "evolve/run_merge.h"
 #include "support/test_files.h"
 
@@ -20,9 +21,9 @@ using testing_support::evolution_outputs;
 using testing_support::read_text;
 using testing_support::scratch_dir;
 
-ExperimentDef base(AlgorithmKind algorithm) {
+ExperimentDef base(AlgorithmSettings algorithm) {
   ExperimentDef e;
-  e.algorithm = algorithm;
+  e.algorithm = std::move(algorithm);
   e.runs = 2;
   e.seed = 4;
   e.genes = {{"youngs_modulus_gpa", 0.0, 5.0, 0.1}, {"length_cm", 4.0, 14.0, 0.5}};
@@ -33,27 +34,23 @@ ExperimentDef base(AlgorithmKind algorithm) {
 }
 
 ExperimentDef small_cmaes() {
-  ExperimentDef e = base(AlgorithmKind::kCmaes);
-  e.population = 6;
-  e.generations = 8;
-  return e;
+  CmaesParams p;
+  p.population = 6;
+  p.generations = 8;
+  return base(p);
 }
 
 // A tolerance the first generation already meets: a restart after generation 0 and after 1, then an
 // early finish, all inside a few generations.
 ExperimentDef restarting_cmaes() {
   ExperimentDef e = small_cmaes();
-  e.restarts = 2;
-  e.tolerance_x = 0.9;
+  std::get<CmaesParams>(e.algorithm).max_restarts = 2;
+  std::get<CmaesParams>(e.algorithm).tolerance_x = 0.9;
   return e;
 }
 
 ExperimentDef small_nsga2() {
-  ExperimentDef e = base(AlgorithmKind::kNsga2);
-  e.population = 8;
-  e.generations = 4;
-  e.crossover_rate = 0.9;
-  e.mutation_rate = 0.5;
+  ExperimentDef e = base(Nsga2Params{8, 4, 0.9, 20.0, 20.0, 0.5});
   e.objectives = {ObjectiveKind::kMeanSpeed, ObjectiveKind::kMeanServoPower};
   return e;
 }
@@ -100,7 +97,7 @@ TEST(CmaesEvolution, ReportsTheStrategyAndRestartsWithTwiceThePopulation) {
 // would have left, which a resume from before the finish also reaches.
 TEST(CmaesEvolution, AnEarlyFinishSkipsTheGenerationsLeftWithTheirCheckpoint) {
   ExperimentDef e = restarting_cmaes();
-  e.generations = 1000;
+  std::get<CmaesParams>(e.algorithm).generations = 1000;
   const auto whole = scratch_dir("cmaes_skip"), cut = scratch_dir("cmaes_skip_cut");
   std::vector<int> generations;
   EvolutionOptions options = evolution_options(whole, 2);
@@ -176,13 +173,15 @@ TEST(Experiment, ResolvesTheDefaultsOfCmaesAndNsga2) {
   const std::string genes =
       R"("genes": [{"name": "youngs_modulus_gpa", "min": 0, "max": 5}], "design_file": "paper_fin.json")";
   const ExperimentDef c = parse(R"({"algorithm": "cmaes", )" + genes + "}");
-  EXPECT_EQ(c.population, 4);  // 4 + floor(3 ln 1)
-  EXPECT_DOUBLE_EQ(c.initial_step, 0.3);
+  EXPECT_EQ(std::get<CmaesParams>(c.algorithm).population, 4);  // 4 + floor(3 ln 1)
+  EXPECT_DOUBLE_EQ(std::get<CmaesParams>(c.algorithm).initial_step, 0.3);
   const ExperimentDef n =
       parse(R"({"algorithm": "nsga2", "objectives": ["mean_speed", "peak_servo_torque"], )" + genes + "}");
-  EXPECT_EQ(n.population, 40);
-  EXPECT_DOUBLE_EQ(n.crossover_rate, 0.9);
-  EXPECT_DOUBLE_EQ(n.mutation_rate, 1.0);
+  const Nsga2Params& np = std::get<Nsga2Params>(n.algorithm);
+  EXPECT_EQ(np.population, 40);
+  EXPECT_EQ(np.generations, 100);  // the file's default for every population
+  EXPECT_DOUBLE_EQ(np.crossover_rate, 0.9);
+  EXPECT_DOUBLE_EQ(np.mutation_rate, 1.0);
   EXPECT_EQ(
       experiment_from_json(experiment_to_json(n), "again", shared_default_material_database()).objectives,
       n.objectives);
@@ -211,6 +210,57 @@ TEST(Experiment, RejectsBadCmaesAndNsga2KeysNamingTheField) {
             std::string::npos);
 }
 
+// The experiment holds the chosen algorithm's settings only: another algorithm's key would do nothing,
+// so it is refused, naming the algorithms that read it.
+TEST(Experiment, EachAlgorithmTakesOnlyItsOwnSettings) {
+  const std::string genes = R"("genes": [{"name": "youngs_modulus_gpa", "min": 0, "max": 5}])";
+  EXPECT_NE(error_of(R"({"algorithm": "genetic", "evaluations": 50, )" + genes + "}")
+                .find("evaluations: given for algorithm 'genetic' (expected only with hill_climber)"),
+            std::string::npos);
+  EXPECT_NE(error_of(R"({"algorithm": "hill_climber", "population": 10, )" + genes + "}")
+                .find("population: given for algorithm 'hill_climber' (expected only with genetic, cmaes or "
+                      "nsga2)"),
+            std::string::npos);
+  EXPECT_NE(error_of(R"({"algorithm": "cmaes", "tournament_size": 2, )" + genes + "}")
+                .find("tournament_size: given for algorithm 'cmaes' (expected only with genetic)"),
+            std::string::npos);
+  EXPECT_NE(
+      error_of(R"({"algorithm": "genetic", "objectives": ["mean_speed", "mean_servo_power"], )" + genes + "}")
+          .find("objectives: given for algorithm 'genetic' (expected only with nsga2)"),
+      std::string::npos);
+}
+
+TEST(Experiment, BudgetFlagsReachOnlyTheAlgorithmsThatHaveThem) {
+  ExperimentDef hill = base(HillClimberParams{});
+  apply_budget(hill, {std::nullopt, std::nullopt, 7}, "--");
+  EXPECT_EQ(std::get<HillClimberParams>(hill.algorithm).evaluations, 7);
+  try {
+    apply_budget(hill, {3, std::nullopt, std::nullopt}, "--");
+    ADD_FAILURE() << "a hill climber took --generations";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("--generations: given for algorithm 'hill_climber'"),
+              std::string::npos)
+        << e.what();
+  }
+  ExperimentDef cmaes = small_cmaes();
+  apply_budget(cmaes, {3, 10, std::nullopt}, "");
+  EXPECT_EQ(std::get<CmaesParams>(cmaes.algorithm).generations, 3);
+  EXPECT_EQ(std::get<CmaesParams>(cmaes.algorithm).population, 10);
+  EXPECT_THROW(apply_budget(cmaes, {std::nullopt, std::nullopt, 5}, ""), InputError);
+}
+
+// Each example's settings written and read again are the same settings (the checkpoint compares them).
+TEST(Experiment, EveryAlgorithmsSettingsSurviveAWriteAndARead) {
+  for (const char* name : {"paper_hillclimb", "paper_ga", "cmaes_paper", "nsga2_paper"}) {
+    const ExperimentDef e = read_experiment_file(
+        FINFORGE_SOURCE_DIR "/examples/" + std::string(name) + ".json", shared_default_material_database());
+    const nlohmann::json written = experiment_to_json(e);
+    const ExperimentDef again = experiment_from_json(written, "again", shared_default_material_database());
+    EXPECT_EQ(again.algorithm.index(), e.algorithm.index()) << name;
+    EXPECT_EQ(experiment_to_json(again), written) << name;
+  }
+}
+
 }  // namespace
 }  // namespace finforge
 
@@ -221,13 +271,13 @@ TEST(Experiment, CmaesAndNsga2ExamplesParse) {
   for (const char* name : {"cmaes_paper", "cmaes_morphology", "cmaes_printable"})
     EXPECT_EQ(read_experiment_file(FINFORGE_SOURCE_DIR "/examples/" + std::string(name) + ".json",
                                    shared_default_material_database())
-                  .algorithm,
-              AlgorithmKind::kCmaes)
+                  .algorithm.index(),
+              AlgorithmSettings(CmaesParams{}).index())
         << name;
   for (const char* name : {"nsga2_paper", "nsga2_morphology", "nsga2_printable"}) {
     const ExperimentDef e = read_experiment_file(
         FINFORGE_SOURCE_DIR "/examples/" + std::string(name) + ".json", shared_default_material_database());
-    EXPECT_EQ(e.algorithm, AlgorithmKind::kNsga2) << name;
+    EXPECT_TRUE(std::holds_alternative<Nsga2Params>(e.algorithm)) << name;
     EXPECT_GE(e.objectives.size(), 2u) << name;
   }
 }
@@ -240,11 +290,12 @@ namespace {
 
 ExperimentDef five_run_ga() {
   ExperimentDef e;
-  e.algorithm = AlgorithmKind::kGenetic;
+  GeneticParams ga;
+  ga.population = 8;
+  ga.generations = 3;
+  e.algorithm = ga;
   e.runs = 5;
   e.seed = 3;
-  e.population = 8;
-  e.generations = 3;
   e.genes = {{"youngs_modulus_gpa", 0.0, 5.0, 0.1}};
   e.design.fin.thickness_m = 0.0003;
   e.design.simulation.duration_s = 2.0;

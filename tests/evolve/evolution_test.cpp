@@ -23,12 +23,13 @@ using testing_support::scratch_dir;
 
 ExperimentDef small_ga() {
   ExperimentDef e;
-  e.algorithm = AlgorithmKind::kGenetic;
+  GeneticParams ga;
+  ga.population = 10;
+  ga.generations = 4;
+  ga.crossover_rate = 0.5;
+  e.algorithm = ga;
   e.runs = 2;
   e.seed = 9;
-  e.population = 10;
-  e.generations = 4;
-  e.crossover_rate = 0.5;
   e.genes = {{"youngs_modulus_gpa", 0.0, 5.0, 0.1}, {"length_cm", 4.0, 14.0, 0.5}};
   e.fixed_area_m2 = 20e-4;
   e.design.fin.thickness_m = 0.0003;
@@ -133,27 +134,29 @@ TEST(Experiment, RejectsBadFilesNamingTheField) {
 TEST(Experiment, PaperExamplesEncodeThePapersProtocols) {
   const ExperimentDef hc = read_experiment_file(FINFORGE_SOURCE_DIR "/examples/paper_hillclimb.json",
                                                 shared_default_material_database());
-  EXPECT_EQ(hc.algorithm, AlgorithmKind::kHillClimber);
+  ASSERT_TRUE(std::holds_alternative<HillClimberParams>(hc.algorithm));
   EXPECT_EQ(hc.runs, 100);
-  EXPECT_EQ(hc.evaluations, 100);
+  EXPECT_EQ(std::get<HillClimberParams>(hc.algorithm).evaluations, 100);
   EXPECT_EQ(hc.genes[0].mutation_variance, 0.1);
   EXPECT_EQ(hc.genes[0].max, 5.0);
   EXPECT_DOUBLE_EQ(hc.design.fin.material.youngs_modulus_pa, 1.9e9);
   const ExperimentDef ga =
       read_experiment_file(FINFORGE_SOURCE_DIR "/examples/paper_ga.json", shared_default_material_database());
   EXPECT_EQ(ga.runs, 30);
-  EXPECT_EQ(ga.population, 125);
-  EXPECT_EQ(ga.generations, 100);
-  EXPECT_EQ(ga.tournament_size, 3);
-  EXPECT_DOUBLE_EQ(ga.elite_fraction, 0.1);
-  EXPECT_DOUBLE_EQ(ga.crossover_rate, 0.0);
+  ASSERT_TRUE(std::holds_alternative<GeneticParams>(ga.algorithm));
+  const GeneticParams& gp = std::get<GeneticParams>(ga.algorithm);
+  EXPECT_EQ(gp.population, 125);
+  EXPECT_EQ(gp.generations, 100);
+  EXPECT_EQ(gp.tournament_size, 3);
+  EXPECT_DOUBLE_EQ(gp.elite_fraction, 0.1);
+  EXPECT_DOUBLE_EQ(gp.crossover_rate, 0.0);
   const ExperimentDef mo = read_experiment_file(FINFORGE_SOURCE_DIR "/examples/paper_morphology.json",
                                                 shared_default_material_database());
   EXPECT_DOUBLE_EQ(mo.fixed_area_m2, 20e-4);
   EXPECT_EQ(mo.genes[1].name, "length_cm");
   EXPECT_EQ(mo.genes[1].min, 4.0);
   EXPECT_EQ(mo.genes[1].max, 14.0);
-  EXPECT_GT(mo.crossover_rate, 0.0);
+  EXPECT_GT(std::get<GeneticParams>(mo.algorithm).crossover_rate, 0.0);
   EXPECT_NO_THROW(
       read_experiment_file(FINFORGE_SOURCE_DIR "/examples/quick.json", shared_default_material_database()));
 }

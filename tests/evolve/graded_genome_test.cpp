@@ -29,8 +29,8 @@ TEST(GradedGenome, ThePaperScaleExampleIsTheSameGenomeAtThePapersProtocol) {
   const ExperimentDef paper = read_experiment_file(
       FINFORGE_SOURCE_DIR "/examples/shaped_graded_ga_paper.json", shared_default_material_database());
   EXPECT_EQ(paper.runs, 30);
-  EXPECT_EQ(paper.population, 125);
-  EXPECT_EQ(paper.generations, 100);
+  EXPECT_EQ(std::get<GeneticParams>(paper.algorithm).population, 125);
+  EXPECT_EQ(std::get<GeneticParams>(paper.algorithm).generations, 100);
   EXPECT_EQ(paper.genes.size(), graded_example().genes.size());
 }
 

@@ -29,11 +29,12 @@ using testing_support::scratch_dir;
 // A soft fin on 3 segments: the coarse chain is far from converged, so refinement has work to do.
 ExperimentDef small_refined_ga() {
   ExperimentDef e;
-  e.algorithm = AlgorithmKind::kGenetic;
+  GeneticParams ga;
+  ga.population = 8;
+  ga.generations = 2;
+  e.algorithm = ga;
   e.runs = 2;
   e.seed = 5;
-  e.population = 8;
-  e.generations = 2;
   e.genes = {{"youngs_modulus_gpa", 0.05, 2.0, 0.05}, {"frequency_hz", 0.8, 2.0, 0.02}};
   e.design.fin.segments = 3;
   e.design.fin.thickness_m = 0.0003;
@@ -124,7 +125,7 @@ TEST(Refinement, IsWrittenOnlyWhenOnAndRefusedWhereItCannotRun) {
 
 ExperimentDef small_refined_nsga2() {
   ExperimentDef e = small_refined_ga();
-  e.algorithm = AlgorithmKind::kNsga2;
+  e.algorithm = Nsga2Params{8, 2, 0.0, 20.0, 20.0, 1.0};  // the GA's population, generations and rates
   e.objectives = {ObjectiveKind::kMeanSpeed, ObjectiveKind::kMeanServoPower};
   e.refine = {3, 0.01, 24};
   return e;
