@@ -3,7 +3,7 @@ file(READ ${CMAKE_CURRENT_SOURCE_DIR}/polyjet_materials.json FINFORGE_MATERIALS_
 file(READ ${CMAKE_CURRENT_SOURCE_DIR}/connex350_printer.json FINFORGE_PRINTER_JSON)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS polyjet_materials.json connex350_printer.json)
 configure_file(embedded_materials.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/embedded_materials.cpp @ONLY)
-add_library(finforge_materials material_database.cpp printer_state.cpp fin_material_lookup.cpp material_match.cpp
+add_library(finforge_materials material_database.cpp derived_modulus.cpp printer_state.cpp fin_material_lookup.cpp material_match.cpp
             speed_interval.cpp
             ${CMAKE_CURRENT_BINARY_DIR}/embedded_materials.cpp)
 target_include_directories(finforge_materials PUBLIC ${PROJECT_SOURCE_DIR})

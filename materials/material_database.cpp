@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 #include <set>
 #include <sstream>
 #include <tuple>
@@ -148,13 +147,21 @@ void check_derived(const JsonObjectReader& named, Material& m) {
   if (m.shore->min < 20 || m.shore->max > 99)
     throw InputError(field + ": Shore A " + str(m.shore->min) + ".." + str(m.shore->max) +
                      " is outside A20..A99, where qi_shore_a is used");
-  const double lo = qi_modulus_from_shore_a(m.shore->min) / kQiModelErrorFactor;
-  const double hi = qi_modulus_from_shore_a(m.shore->max) * kQiModelErrorFactor;
+  double lo = qi_modulus_from_shore_a(m.shore->min) / kQiModelErrorFactor;
+  double hi = qi_modulus_from_shore_a(m.shore->max) * kQiModelErrorFactor;
+  // The sheet's own secant at break disagrees with Qi by 0.7-2.7x on some grades (docs/materials.md):
+  // the range covers both, the estimate stays Qi's (the secant is a large-strain figure).
+  if (const auto secant = secant_modulus_at_break(m); secant && (secant->min < lo || secant->max > hi)) {
+    m.modulus_pa->nominal = std::sqrt(lo * hi);
+    lo = std::min(lo, secant->min);
+    hi = std::max(hi, secant->max);
+  }
   const bool given = m.modulus_pa->min > 0 || m.modulus_pa->max > 0;
   if (given && (std::abs(m.modulus_pa->min - lo) > 0.01 * lo || std::abs(m.modulus_pa->max - hi) > 0.01 * hi))
     throw InputError(field + ": " + str(m.modulus_pa->min / 1e6) + ".." + str(m.modulus_pa->max / 1e6) +
                      " MPa does not follow from Shore A " + str(m.shore->min) + ".." + str(m.shore->max) +
-                     " (expected " + str(lo / 1e6) + ".." + str(hi / 1e6) + " MPa by qi_shore_a)");
+                     " (expected " + str(lo / 1e6) + ".." + str(hi / 1e6) + " MPa by qi_shore_a" +
+                     (m.modulus_pa->nominal > 0 ? " and the secant at break)" : ")"));
   m.modulus_pa->min = lo;
   m.modulus_pa->max = hi;
 }
@@ -291,23 +298,6 @@ const char* provenance_name(Provenance provenance) {
   return "?";
 }
 
-double gent_modulus_from_shore_a(double s) {
-  return 1e6 * 0.0981 * (56.0 + 7.62336 * s) / (0.137505 * (254.0 - 2.54 * s));
-}
-
-double qi_modulus_from_shore_a(double s) {
-  // erf^-1 by Newton's method on std::erf (monotone, converges in a few steps from 0 for s < 99.9).
-  const double target = s / 100.0;
-  double x = 0.0;
-  for (int i = 0; i < 100; ++i) {
-    const double step = (std::erf(x) - target) / (2.0 / std::sqrt(std::numbers::pi) * std::exp(-x * x));
-    x -= step;
-    if (std::abs(step) < 1e-15) break;
-  }
-  const double root_e = x / 3.186e-4;
-  return root_e * root_e;
-}
-
 std::vector<std::vector<std::string>> Material::resin_slots() const {
   if (!digital) return {{code}};
   std::vector<std::vector<std::string>> slots;
@@ -335,7 +325,8 @@ std::vector<std::string> resins_needed(const std::vector<const Material*>& mater
 }
 
 double Material::nominal_modulus_pa() const {
-  return modulus_pa ? std::sqrt(modulus_pa->min * modulus_pa->max) : 0.0;
+  if (!modulus_pa) return 0.0;
+  return modulus_pa->nominal > 0.0 ? modulus_pa->nominal : std::sqrt(modulus_pa->min * modulus_pa->max);
 }
 
 double Material::nominal_density_kg_m3() const {

@@ -100,11 +100,17 @@ int run_show(const MaterialsArgs& a) {
               << (r->status.empty() ? "" : ", " + r->status) << "]\n      " << r->source << '\n';
   };
   line("Young's modulus", m.modulus_pa, 1e6, "MPa");
+  if (m.modulus_pa && m.modulus_pa->nominal > 0)
+    std::cout << "      widened to the secant at break; nominal " << std::setprecision(3)
+              << m.nominal_modulus_pa() / 1e6 << std::setprecision(6)
+              << " MPa, Qi's log-midpoint (docs/materials.md)\n";
   line("Shore hardness", m.shore, 1.0, std::string("Shore ") + (m.shore_scale ? m.shore_scale : '?'));
   line("density", m.density_kg_m3, 1000.0, "g/cm^3");
   line("flexural modulus (not simulated)", m.flexural_modulus_pa, 1e6, "MPa");
   line("tensile strength", m.tensile_strength_pa, 1e6, "MPa");
   line("elongation at break", m.elongation_at_break, 0.01, "%");
+  if (m.modulus_pa && !m.modulus_pa->formula.empty())  // a rubber's; a rigid grade's yields first
+    line("secant modulus at break (not simulated)", secant_modulus_at_break(m), 1e6, "MPa");
   for (const auto& [what, v] :
        {std::pair{"Poisson ratio", m.poisson_ratio}, {"loss factor (~1 Hz)", m.loss_factor}})
     if (v)
