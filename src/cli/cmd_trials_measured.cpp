@@ -212,9 +212,9 @@ void register_trials_measured(CLI::App& c, int& status) {
                     "also fit a fin force scale (the fin's added-mass coefficient)");
   analyze->add_option(
       "--coefficients", a->coefficients,
-      "what to fit: drag, drag+thrust (= --fit-thrust), drag+damping, drag+modulus, drag+damping+modulus "
-      "auto (the smaller AICc of drag and drag+thrust) or auto+fin (also the fin's damping and modulus) "
-      "[default: drag]");
+      "what to fit: drag, drag+thrust (= --fit-thrust), drag+damping, drag+modulus, drag+damping+modulus, "
+      "drag+percolation (a voxel blend's), auto (the smaller AICc of drag and drag+thrust) or auto+fin (also "
+      "the fin's damping and modulus, and the percolation when voxel fins are measured) [default: drag]");
   analyze->add_option("--threads", a->threads, "worker threads [default: all cores]");
   analyze->add_flag("--quiet", a->quiet, "no progress lines on stderr");
   add_database_flags(*analyze, a->database);

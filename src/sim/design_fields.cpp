@@ -32,6 +32,9 @@ std::vector<DesignField> make_table() {
        kFieldCalibratable | kFieldWrittenIfNotOne},
       {"fin", "damping_scale", 1.0, 0.01, 100.0, "", FIELD(fin.damping_scale), nullptr,
        kFieldCalibratable | kFieldWrittenIfNotOne},
+      // phi_c x 2 of the range's top, 0.45, stays below 1; x 0.3 of its bottom, 0.2, above 0.
+      {"fin", "percolation_factor", 1.0, 0.3, 2.0, "", FIELD(fin.voxel_field.law.percolation_factor), nullptr,
+       kFieldCalibratable | kFieldWrittenIfNotOne},
       {"fin", "poisson_ratio", 1.0, 0.0, 0.49, "", FIELD(fin.material.poisson_ratio), nullptr,
        kFieldMaterial | kFieldWrittenIfPositive},
       {"fin", "loss_factor", 1.0, 0.0, 2.0, "", FIELD(fin.material.loss_factor), nullptr,

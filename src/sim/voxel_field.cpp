@@ -30,8 +30,9 @@ double gem_modulus_pa(double soft_pa, double rigid_pa, double phi, double phi_c,
 FinMaterial blend_material(const VoxelField& f, double phi) {
   const BlendLaw& law = f.law;
   FinMaterial m;
+  const double scale = law.percolation_factor;
   m.youngs_modulus_pa = gem_modulus_pa(f.soft.youngs_modulus_pa, f.rigid.youngs_modulus_pa, phi,
-                                       law.percolation_threshold, law.exponent);
+                                       scale * law.percolation_threshold, law.exponent);
   // The range: every corner of (phi_c, t, the soft and the rigid resin's modulus ranges).
   const auto range = [](const FinMaterial& r) {
     return r.has_modulus_range() ? std::pair{r.modulus_min_pa, r.modulus_max_pa}
@@ -40,7 +41,7 @@ FinMaterial blend_material(const VoxelField& f, double phi) {
   const auto [soft_lo, soft_hi] = range(f.soft);
   const auto [rigid_lo, rigid_hi] = range(f.rigid);
   m.modulus_min_pa = m.modulus_max_pa = m.youngs_modulus_pa;
-  for (const double pc : {law.percolation_min, law.percolation_max})
+  for (const double pc : {scale * law.percolation_min, scale * law.percolation_max})
     for (const double t : {law.exponent_min, law.exponent_max})
       for (const double es : {soft_lo, soft_hi})
         for (const double er : {rigid_lo, rigid_hi}) {

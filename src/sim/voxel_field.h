@@ -27,6 +27,10 @@ struct BlendLaw {
   double percolation_min = 0.2, percolation_max = 0.45;  // the range the uncertainty spans
   double exponent = 2.0;                                 // t; elastic percolation exponents are 2 .. 3.5
   double exponent_min = 1.7, exponent_max = 3.0;
+  // What a tank teaches (fin.percolation_factor, 1 until `trials analyze --coefficients
+  // drag+percolation` fits it): a scale on phi_c and on the range it spans, so that voxel fins measured
+  // on both sides of the rise place it.
+  double percolation_factor = 1.0;
   // -1: every blend at the low end of its range, +1: at the high end, 0: nominal. A planning variant
   // (a trial plan's slowest and fastest print), never read from a file.
   int range_end = 0;

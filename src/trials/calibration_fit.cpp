@@ -21,6 +21,7 @@ constexpr const char* kDrag = "surge_drag_coefficient";
 constexpr const char* kThrust = "fin_added_mass_coefficient";
 constexpr const char* kDamping = "damping_scale";
 constexpr const char* kModulus = "modulus_factor";
+constexpr const char* kPercolation = "percolation_factor";
 
 // "drag+damping" -> the keys; each name once, drag first.
 std::vector<std::string> model_keys(const std::string& model) {
@@ -28,10 +29,11 @@ std::vector<std::string> model_keys(const std::string& model) {
   std::string rest = model + "+";
   for (std::size_t at; (at = rest.find('+')) != std::string::npos; rest = rest.substr(at + 1)) {
     const std::string name = rest.substr(0, at);
-    keys.push_back(name == "drag"      ? kDrag
-                   : name == "thrust"  ? kThrust
-                   : name == "damping" ? kDamping
-                                       : kModulus);
+    keys.push_back(name == "drag"          ? kDrag
+                   : name == "thrust"      ? kThrust
+                   : name == "damping"     ? kDamping
+                   : name == "percolation" ? kPercolation
+                                           : kModulus);
   }
   return keys;
 }
@@ -116,7 +118,7 @@ std::vector<std::vector<std::string>> identifiable(const Fit& f,
                                                    const std::vector<std::vector<std::string>>& models,
                                                    std::vector<std::string>& warnings) {
   std::vector<std::string> blind;
-  for (const char* key : {kDamping, kModulus}) {
+  for (const char* key : {kDamping, kModulus, kPercolation}) {
     if (std::none_of(models.begin(), models.end(),
                      [&](auto& m) { return std::count(m.begin(), m.end(), key); }))
       continue;
@@ -130,7 +132,9 @@ std::vector<std::vector<std::string>> identifiable(const Fit& f,
     std::ostringstream w;
     w << key
       << ": these fins cannot identify it (a 22 % change moves no measured fin's speed by 0.5 %; at most "
-      << 100 * most << " %): kept at " << std::exp(x) << ", not fitted; softer fins would show it";
+      << 100 * most << " %): kept at " << std::exp(x) << ", not fitted; "
+      << (key == std::string(kPercolation) ? "voxel fins either side of the blend's percolation would show it"
+                                           : "softer fins would show it");
     warnings.push_back(w.str());
   }
   std::vector<std::vector<std::string>> out;
@@ -242,12 +246,12 @@ FinDesign calibrated(FinDesign d, const Calibration& c) {
 }
 
 void check_calibration_model(const std::string& model, const std::string& field) {
-  for (const char* known :
-       {"drag", "drag+thrust", "drag+damping", "drag+modulus", "drag+damping+modulus", "auto", "auto+fin"})
+  for (const char* known : {"drag", "drag+thrust", "drag+damping", "drag+modulus", "drag+damping+modulus",
+                            "drag+percolation", "auto", "auto+fin"})
     if (model == known) return;
   throw InputError(field + ": '" + clip_for_message(model) +
                    "' is not known (expected drag, drag+thrust, drag+damping, drag+modulus, "
-                   "drag+damping+modulus, auto or auto+fin)");
+                   "drag+damping+modulus, drag+percolation, auto or auto+fin)");
 }
 
 double aicc(double weighted_rss, int m, int p) {
@@ -316,6 +320,10 @@ void calibrate(const TrialPlan& plan, const FinMeans& data, const std::string& m
   if (model == "auto+fin" && m >= 6)
     for (const char* fin : {kDamping, kModulus}) models.push_back({kDrag, fin});
   if (model == "auto+fin" && m >= 9) models.push_back({kDrag, kDamping, kModulus});
+  // Voxel fins measured: the blend's percolation threshold too (plans without them fit as before).
+  const auto voxel = [&](std::size_t i) { return !plan.fins[i].design.fin.voxel_field.empty(); };
+  if (model == "auto+fin" && m >= 6 && std::count_if(f.with_data.begin(), f.with_data.end(), voxel) >= 3)
+    models.push_back({kDrag, kPercolation});
   models = identifiable(f, models, c.warnings);
   c.selection = models.size() > 1 ? "AICc" : "fixed";
   for (const auto& keys : models) {

@@ -180,7 +180,7 @@ std::vector<NextCandidate> printable_candidates(const MaterialDatabase& db, cons
         NextCandidate at = c;
         at.design.gait.frequency_hz = f;
         at.design.description += ", " + short_number(f) + " Hz";
-        at.name += "_" + short_number(f) + "Hz";
+        at.name.append("_").append(short_number(f)).append("Hz");  // (GCC 12's -Wrestrict misreads "_" + s)
         out.push_back(std::move(at));
       }
     }

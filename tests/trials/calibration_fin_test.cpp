@@ -8,8 +8,11 @@
 #include <functional>
 #include <random>
 
+#include "materials/material_database.h"
 #include "sim/batch.h"
 #include "sim/calibration.h"
+#include "sim/design_io.h"
+#include "sim/voxel_field.h"
 #include "trials/calibration_fit.h"
 
 namespace finforge {
@@ -100,6 +103,92 @@ TEST(Calibrate, RigidFinsCannotIdentifyTheDampingAndSaySo) {
   EXPECT_NE(c.warnings[0].find("damping_scale: these fins cannot identify it"), std::string::npos)
       << c.warnings[0];
   EXPECT_EQ(calibrated(rigid.plan.fins[0].design, c).fin.damping_scale, 1.0);
+}
+
+// A J850 blend whose true stiffness follows another mixing law than the GEM finforge assumes:
+// Lichtenecker's logarithmic rule, ln E = phi ln E_rigid + (1 - phi) ln E_soft, with no percolation at
+// all (a structural gap, not a coefficient). Six uniform voxel fins measured, the percolation factor
+// fitted: the GEM's rise moves to where the tank saw it, and two fractions never measured are predicted
+// closer than before.
+struct VoxelLab {
+  TrialPlan plan, held_out;
+  FinMeans data;
+  std::vector<double> held_out_truth_cm_s;
+};
+
+VoxelLab lichtenecker_lab(const std::vector<double>& measured, const std::vector<double>& held_out) {
+  const MaterialDatabase j850 =
+      read_material_database("", FINFORGE_SOURCE_DIR "/materials/j850_printer.json");
+  FinDesign base = read_design_file(FINFORGE_SOURCE_DIR "/examples/voxel_graded_fin.json", &j850);
+  base.simulation.duration_s = 6.0;
+  base.fin.segments = 6;
+  const auto fins = [&](const std::vector<double>& fractions, TrialPlan& plan) {
+    std::vector<FinDesign> truth;
+    for (const double phi : fractions) {
+      PlannedFin p;
+      p.id = "phi" + std::to_string(phi);
+      p.design = base;
+      p.design.fin.voxel_field.points = {{0.0, phi}, {1.0, phi}};
+      plan.fins.push_back(p);
+      const VoxelField& field = p.design.fin.voxel_field;
+      FinDesign t = p.design;
+      t.fin.material = blend_material(field, phi);
+      t.fin.material.youngs_modulus_pa = std::exp(phi * std::log(field.rigid.youngs_modulus_pa) +
+                                                  (1.0 - phi) * std::log(field.soft.youngs_modulus_pa));
+      t.fin.voxel_field = {};
+      truth.push_back(t);
+    }
+    std::vector<double> v;
+    for (const SimulationResult& r : simulate_all(truth, 2)) v.push_back(r.steady_speed_m_s * 100.0);
+    return v;
+  };
+  VoxelLab lab;
+  for (const double v : fins(measured, lab.plan)) {
+    lab.data.mean_cm_s.push_back(v);
+    lab.data.sd_cm_s.push_back(0.01 * v);
+    lab.data.n.push_back(5);
+  }
+  lab.held_out_truth_cm_s = fins(held_out, lab.held_out);
+  return lab;
+}
+
+TEST(Calibrate, PlacesTheVoxelBlendsPercolationFromMeasuredVoxelFins) {
+  const VoxelLab lab = lichtenecker_lab({0.1, 0.25, 0.4, 0.55, 0.7, 0.85}, {0.33, 0.62});
+  Calibration c;
+  calibrate(lab.plan, lab.data, "drag+percolation", 2, c);
+  ASSERT_TRUE(c.done) << c.skipped_because;
+  ASSERT_EQ(c.coefficients.size(), 2u);
+  EXPECT_EQ(c.coefficients[1].key, "percolation_factor");
+  // Measured: phi_c x 1.50 (1.42 .. 1.59); the held-out errors 259 % -> 39 % (phi 0.33), 45 % -> 20 %
+  // (0.62): the GEM's sharp rise cannot follow a law without one, but it moves to where the tank saw it.
+  EXPECT_GT(c.coefficients[1].ci95_low, 1.0);
+  EXPECT_LT(c.rms_after_cm_s, 0.5 * c.rms_before_cm_s);
+  std::vector<FinDesign> before, after;
+  for (const PlannedFin& p : lab.held_out.fins) {
+    before.push_back(p.design);
+    after.push_back(calibrated(p.design, c));
+  }
+  const auto b = simulate_all(before, 2), a = simulate_all(after, 2);
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const double truth = lab.held_out_truth_cm_s[i];
+    const double err_before = std::abs(b[i].steady_speed_m_s * 100.0 / truth - 1.0);
+    const double err_after = std::abs(a[i].steady_speed_m_s * 100.0 / truth - 1.0);
+    EXPECT_LT(err_after, err_before) << lab.held_out.fins[i].id;
+  }
+  // Among auto+fin's candidates, AICc takes the percolation (measured: AICc 8.3 against 13.0 for the
+  // drag alone and 15.4 for drag and thrust).
+  Calibration chosen;
+  calibrate(lab.plan, lab.data, "auto+fin", 2, chosen);
+  ASSERT_TRUE(chosen.done);
+  EXPECT_EQ(chosen.coefficients.back().key, "percolation_factor");
+  // Rectangles of one catalogue material cannot see it, and say so.
+  const Lab catalogue = simulated_lab(0.3, 1.0, 0.005, 7);
+  Calibration plain;
+  calibrate(catalogue.plan, catalogue.data, "drag+percolation", 2, plain);
+  ASSERT_TRUE(plain.done);
+  ASSERT_EQ(plain.coefficients.size(), 1u);
+  ASSERT_FALSE(plain.warnings.empty());
+  EXPECT_NE(plain.warnings[0].find("percolation_factor: these fins cannot identify it"), std::string::npos);
 }
 
 }  // namespace
