@@ -24,6 +24,16 @@ double qi_modulus_from_shore_a(double s) {
   return root_e * root_e;
 }
 
+PropertyRange qi_modulus_range(double shore_a_min, double shore_a_max) {
+  PropertyRange r;
+  r.min = qi_modulus_from_shore_a(shore_a_min) / kQiModelErrorFactor;
+  r.max = qi_modulus_from_shore_a(shore_a_max) * kQiModelErrorFactor;
+  r.provenance = Provenance::kDerived;
+  r.formula = "qi_shore_a";
+  r.source = "Qi, Joyce & Boyce (2003) from the Shore A range";
+  return r;
+}
+
 std::optional<PropertyRange> secant_modulus_at_break(const Material& m) {
   if (!m.tensile_strength_pa || !m.elongation_at_break || !(m.elongation_at_break->min > 0))
     return std::nullopt;

@@ -147,21 +147,19 @@ void check_derived(const JsonObjectReader& named, Material& m) {
   if (m.shore->min < 20 || m.shore->max > 99)
     throw InputError(field + ": Shore A " + str(m.shore->min) + ".." + str(m.shore->max) +
                      " is outside A20..A99, where qi_shore_a is used");
-  double lo = qi_modulus_from_shore_a(m.shore->min) / kQiModelErrorFactor;
-  double hi = qi_modulus_from_shore_a(m.shore->max) * kQiModelErrorFactor;
+  const PropertyRange qi = qi_modulus_range(m.shore->min, m.shore->max);
+  double lo = qi.min, hi = qi.max;
   // The sheet's own secant at break disagrees with Qi by 0.7-2.7x on some grades (docs/materials.md):
-  // the range covers both, the estimate stays Qi's (the secant is a large-strain figure).
-  if (const auto secant = secant_modulus_at_break(m); secant && (secant->min < lo || secant->max > hi)) {
-    m.modulus_pa->nominal = std::sqrt(lo * hi);
-    lo = std::min(lo, secant->min);
-    hi = std::max(hi, secant->max);
-  }
+  // the range covers both; the nominal is its log-midpoint, as everywhere.
+  const auto secant = secant_modulus_at_break(m);
+  const bool widened = secant && (secant->min < lo || secant->max > hi);
+  if (widened) lo = std::min(lo, secant->min), hi = std::max(hi, secant->max);
   const bool given = m.modulus_pa->min > 0 || m.modulus_pa->max > 0;
   if (given && (std::abs(m.modulus_pa->min - lo) > 0.01 * lo || std::abs(m.modulus_pa->max - hi) > 0.01 * hi))
     throw InputError(field + ": " + str(m.modulus_pa->min / 1e6) + ".." + str(m.modulus_pa->max / 1e6) +
                      " MPa does not follow from Shore A " + str(m.shore->min) + ".." + str(m.shore->max) +
                      " (expected " + str(lo / 1e6) + ".." + str(hi / 1e6) + " MPa by qi_shore_a" +
-                     (m.modulus_pa->nominal > 0 ? " and the secant at break)" : ")"));
+                     (widened ? " and the secant at break)" : ")"));
   m.modulus_pa->min = lo;
   m.modulus_pa->max = hi;
 }
@@ -325,8 +323,7 @@ std::vector<std::string> resins_needed(const std::vector<const Material*>& mater
 }
 
 double Material::nominal_modulus_pa() const {
-  if (!modulus_pa) return 0.0;
-  return modulus_pa->nominal > 0.0 ? modulus_pa->nominal : std::sqrt(modulus_pa->min * modulus_pa->max);
+  return modulus_pa ? std::sqrt(modulus_pa->min * modulus_pa->max) : 0.0;
 }
 
 double Material::nominal_density_kg_m3() const {

@@ -31,9 +31,6 @@ struct PropertyRange {
   std::string source;   // free text: who says so, how sure; published: the document and its table
   std::string formula;  // derived values only: "qi_shore_a"
   std::string status;   // published values: "verified", "second-hand" or "unverified" (how it was seen)
-  // > 0: the best estimate where it is not the range's log-midpoint (a derived modulus whose range a
-  // second, cruder estimate widened: check_derived); 0: sqrt(min max).
-  double nominal = 0.0;
 };
 
 // A single value with its provenance (Poisson's ratio, loss factor).
@@ -71,8 +68,7 @@ struct Material {
   std::string note;
   std::array<double, 3> display_rgb{0.8, 0.8, 0.8};  // 0..1, for 3MF display colours and figures
 
-  // The log-midpoint sqrt(min max) of the modulus range, Pa: the "nominal" modulus everywhere (for a
-  // derived modulus widened to the sheet's secant: Qi's log-midpoint, PropertyRange::nominal).
+  // The log-midpoint sqrt(min max) of the modulus range, Pa: the "nominal" modulus everywhere.
   double nominal_modulus_pa() const;
   // Midpoint of the density range, or the fin default (Vero's 1170 kg/m^3) if unknown.
   double nominal_density_kg_m3() const;
@@ -182,9 +178,11 @@ double qi_modulus_from_shore_a(double shore_a);
 // The factor a derived modulus range is widened by on both ends (docs/materials.md): the mapping's error
 // against measured Tango and the spread of durometer readings.
 constexpr double kQiModelErrorFactor = 1.25;
+// Qi's range alone for Shore A lo..hi, Pa: Qi at each end, widened by kQiModelErrorFactor.
+PropertyRange qi_modulus_range(double shore_a_min, double shore_a_max);
 // The sheet's secant modulus at break, tensile strength / elongation at break, Pa, over both ranges
 // (lowest strength over longest elongation .. highest over shortest); none without both columns. A
-// large-strain figure: a derived modulus range is widened to cover it, its estimate stays Qi's.
+// derived modulus range is widened to cover it (docs/materials.md).
 std::optional<PropertyRange> secant_modulus_at_break(const Material& m);
 
 // The resins a set of materials needs loaded at once, choosing among each slot's alternatives so that

@@ -100,10 +100,11 @@ int run_show(const MaterialsArgs& a) {
               << (r->status.empty() ? "" : ", " + r->status) << "]\n      " << r->source << '\n';
   };
   line("Young's modulus", m.modulus_pa, 1e6, "MPa");
-  if (m.modulus_pa && m.modulus_pa->nominal > 0)
-    std::cout << "      widened to the secant at break; nominal " << std::setprecision(3)
-              << m.nominal_modulus_pa() / 1e6 << std::setprecision(6)
-              << " MPa, Qi's log-midpoint (docs/materials.md)\n";
+  if (m.modulus_pa && !m.modulus_pa->formula.empty() && m.shore) {  // what widened it, if anything
+    const PropertyRange qi = qi_modulus_range(m.shore->min, m.shore->max);
+    if (qi.min != m.modulus_pa->min || qi.max != m.modulus_pa->max)
+      std::cout << "      Qi alone " << range_text(qi, 1e6) << " MPa, widened to the secant at break below\n";
+  }
   line("Shore hardness", m.shore, 1.0, std::string("Shore ") + (m.shore_scale ? m.shore_scale : '?'));
   line("density", m.density_kg_m3, 1000.0, "g/cm^3");
   line("flexural modulus (not simulated)", m.flexural_modulus_pa, 1e6, "MPa");

@@ -99,8 +99,8 @@ TEST(MaterialDatabase, AgilusGenerationGivesTheSameCodeItsOwnValues) {
 }
 
 // The sheet's secant at break (tensile strength / elongation) is a second estimate of a rubber-like
-// grade's modulus: the derived range covers it and Qi's, the nominal stays Qi's log-midpoint.
-TEST(MaterialDatabase, DerivedRangesCoverTheSheetsSecantAtBreakAndKeepQisEstimate) {
+// grade's modulus: the derived range covers it and Qi's, and the nominal is that range's log-midpoint.
+TEST(MaterialDatabase, DerivedRangesCoverTheSheetsSecantAtBreak) {
   const MaterialDatabase& db = default_material_database();
   // FLX9610-DM: A75-85 gives Qi 5.2-12.8 MPa; 9-13 MPa at 45-55 % elongation gives 16.4-28.9 MPa.
   const Material& far = db.at("FLX9610-DM");
@@ -111,14 +111,16 @@ TEST(MaterialDatabase, DerivedRangesCoverTheSheetsSecantAtBreakAndKeepQisEstimat
   EXPECT_GT(secant->max, 2.0 * qi_hi);
   EXPECT_DOUBLE_EQ(far.modulus_pa->min, std::min(qi_lo, secant->min));
   EXPECT_DOUBLE_EQ(far.modulus_pa->max, secant->max);
-  EXPECT_DOUBLE_EQ(far.nominal_modulus_pa(), std::sqrt(qi_lo * qi_hi));
+  EXPECT_DOUBLE_EQ(far.nominal_modulus_pa(), std::sqrt(std::min(qi_lo, secant->min) * secant->max));
+  // FLX9885-DM's secant (7.7 .. 12.7 MPa) lies inside Qi's 6.5 .. 12.8: Qi's range as it was.
+  const Material& inside = db.at("FLX9885-DM");
+  EXPECT_EQ(inside.modulus_pa->min, qi_modulus_from_shore_a(80) / kQiModelErrorFactor);
+  EXPECT_EQ(inside.modulus_pa->max, qi_modulus_from_shore_a(85) * kQiModelErrorFactor);
   for (const auto& m : db.materials()) {
     const auto s = secant_modulus_at_break(m);
     if (!m.modulus_pa || m.modulus_pa->formula.empty() || !s) continue;
     EXPECT_LE(m.modulus_pa->min, s->min) << m.code;
     EXPECT_GE(m.modulus_pa->max, s->max) << m.code;
-    EXPECT_GT(m.nominal_modulus_pa(), m.modulus_pa->min) << m.code;
-    EXPECT_LT(m.nominal_modulus_pa(), m.modulus_pa->max) << m.code;
   }
   // Agilus30 grades publish no strength: Qi's range alone, its log-midpoint the nominal.
   json printer = source_printer();
@@ -127,7 +129,6 @@ TEST(MaterialDatabase, DerivedRangesCoverTheSheetsSecantAtBreakAndKeepQisEstimat
   const Material agilus =
       material_database_from_json(source_materials(), "db", printer, "p").at("FLX9860-DM");
   EXPECT_FALSE(secant_modulus_at_break(agilus).has_value());
-  EXPECT_EQ(agilus.modulus_pa->nominal, 0.0);
   EXPECT_DOUBLE_EQ(agilus.modulus_pa->min, qi_modulus_from_shore_a(55) / kQiModelErrorFactor);
 }
 

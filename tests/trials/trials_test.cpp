@@ -284,7 +284,9 @@ TEST(TrialPlan, AFinIsPredictedOverTheStopwatchsWindowAfterTheSettle) {
   const std::string file = (dir / "soft.json").string();
   write_design_file(file, soft);
   const TrialPlan plan = make_trial_plan({file}, TrialPlanDef{}, default_material_database());
-  EXPECT_DOUBLE_EQ(plan.fins[0].predicted_cm_s, over_window * 100.0);
+  // To rounding: the plan reads the design back from its file, and not every modulus in Pa has a GPa
+  // value that multiplies back to it exactly (core/units.cpp: in_file_units).
+  EXPECT_NEAR(plan.fins[0].predicted_cm_s, over_window * 100.0, 1e-12 * over_window * 100.0);
   EXPECT_EQ(plan.fins[0].design.simulation.steady_cycles, 9);
   TrialPlanDef long_settle;
   long_settle.settle_s = 601;
