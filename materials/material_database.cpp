@@ -345,8 +345,11 @@ const Material& MaterialDatabase::at(const std::string& code, const std::string&
   if (const Material* m = find(code)) return *m;
   std::string known;
   for (const Material* m : printable()) known += (known.empty() ? "" : ", ") + m->code;
+  // The printer is named: a J-series resin asked of the Connex profile is a missing --printer.
   throw InputError(field + ": '" + clip_for_message(code) +
-                   "' is not in the materials database (expected one of " + known + ")");
+                   "' is not in the materials database (expected one of " + known + ": what the " +
+                   (printer_.name.empty() ? "printer" : printer_.name) +
+                   " prints; another printer's resins need its profile, --printer FILE)");
 }
 
 std::vector<const Material*> MaterialDatabase::printable() const {
