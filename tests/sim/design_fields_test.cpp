@@ -92,7 +92,7 @@ TEST(DesignFields, EveryRowIsWrittenAndReadBackAndEveryOutOfRangeValueIsRefusedN
 
 TEST(DesignFields, TheGenesAndTheCalibratableCoefficientsAreRowsOfTheTable) {
   const std::vector<std::string>& keys = calibratable_coefficients();
-  EXPECT_EQ(keys.size(), 5u);
+  EXPECT_EQ(keys.size(), 6u);  // drag, yaw drag, thrust, modulus, damping, percolation
   for (const std::string& k : keys) {
     FinDesign d;
     set_coefficient(d, k, 0.5);
