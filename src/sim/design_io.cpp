@@ -64,8 +64,8 @@ FinMaterial read_material(JsonObjectReader& r, const FinMaterial& inherited,
   return m;
 }
 
-// "voxel_field": {"resins": [soft, rigid], "points": [{"chord_fraction", "rigid_fraction"}, ...]}; the
-// resins' properties come from the database, so a field needs one.
+// "voxel_field": {"resins": [soft, rigid], "points": [{"chord_fraction", "rigid_fraction" | "modulus_mpa"},
+// ...]}; the resins' properties come from the database, so a field needs one.
 void read_voxel_field(JsonObjectReader& r, FinDef& fin, const MaterialCatalogue* catalogue) {
   const nlohmann::json* field = r.child("voxel_field");
   if (field == nullptr) return;
@@ -81,7 +81,16 @@ void read_voxel_field(JsonObjectReader& r, FinDef& fin, const MaterialCatalogue*
   read_object_list(f, "points", [&](JsonObjectReader& p) {
     FieldPoint point;
     p.number("chord_fraction", point.chord_fraction);
-    p.number("rigid_fraction", point.rigid_fraction);
+    double modulus_pa = 0.0;
+    const bool by_fraction = p.number("rigid_fraction", point.rigid_fraction);
+    const bool by_modulus = p.number("modulus_mpa", modulus_pa, 1e6);
+    if (by_fraction == by_modulus)
+      throw InputError(
+          p.field(by_fraction ? "modulus_mpa" : "rigid_fraction") +
+          (by_fraction ? ": given beside rigid_fraction" : ": missing") +
+          " (expected one of rigid_fraction, 0 .. 1, or modulus_mpa, the blend's modulus there)");
+    if (by_modulus)  // the blend model inverted; the file is written back as fractions
+      point.rigid_fraction = rigid_fraction_for_modulus(fin.voxel_field, modulus_pa, p.field("modulus_mpa"));
     fin.voxel_field.points.push_back(point);
   });
   f.reject_unknown_keys();

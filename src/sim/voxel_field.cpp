@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iomanip>
+#include <sstream>
 
 #include "core/field_error.h"
 #include "sim/chord_points.h"
@@ -67,6 +69,24 @@ double rigid_fraction_at(const VoxelField& f, double s) {
       return p[i - 1].rigid_fraction + w * (p[i].rigid_fraction - p[i - 1].rigid_fraction);
     }
   return p.back().rigid_fraction;
+}
+
+double rigid_fraction_for_modulus(const VoxelField& f, double modulus_pa, const std::string& field_name) {
+  const double soft = f.soft.youngs_modulus_pa, rigid = f.rigid.youngs_modulus_pa;
+  if (!(modulus_pa >= soft && modulus_pa <= rigid)) {
+    std::ostringstream range;  // four digits: a range for people to read
+    range << std::setprecision(4) << soft / 1e6 << " .. " << rigid / 1e6;
+    reject_field(
+        field_name, modulus_pa / 1e6,
+        range.str() + " MPa: the blend of " + f.soft.code + " and " + f.rigid.code + " from phi 0 to 1");
+  }
+  // The nominal modulus rises monotonically with phi: bisection, to 1e-12 in phi.
+  double lo = 0.0, hi = 1.0;
+  for (int i = 0; i < 60 && hi - lo > 1e-12; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (blend_material(f, mid).youngs_modulus_pa < modulus_pa ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
 }
 
 void validate(const VoxelField& f) {

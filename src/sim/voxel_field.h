@@ -54,6 +54,11 @@ FinMaterial blend_material(const VoxelField& field, double phi);
 // phi at a chord fraction (linear between the control points).
 double rigid_fraction_at(const VoxelField& field, double chord_fraction);
 
+// The phi whose nominal blend has modulus `modulus_pa` (the blend model inverted: a control point given
+// by its modulus). InputError naming `field` unless the modulus lies between the soft and the rigid
+// resin's nominal moduli, the blend's from phi 0 to 1.
+double rigid_fraction_for_modulus(const VoxelField& field, double modulus_pa, const std::string& field_name);
+
 // InputError naming "fin.voxel_field..." unless the points are 2 .. 64 from 0 to 1, increasing, each
 // fraction in [0, 1], and the two resins soft and rigid.
 void validate(const VoxelField& field);

@@ -76,6 +76,42 @@ TEST(VoxelBlend, AFractionOutsideZeroToOneAndAResinOffThePrinterAreRefusedNaming
       InputError);
 }
 
+// A control point given by the modulus it should have: the blend model inverted, so the fin is the one
+// of that fraction; a modulus the two resins cannot blend to, or both keys, is refused naming the field.
+TEST(VoxelBlend, APointGivenByItsModulusIsTheFractionWhoseBlendHasIt) {
+  const FinDesign by_fraction = voxel_fin();
+  const VoxelField& f = by_fraction.fin.voxel_field;
+  nlohmann::json d = read_json_file(FINFORGE_SOURCE_DIR "/examples/voxel_graded_fin.json");
+  const double target_mpa = blend_material(f, 0.6).youngs_modulus_pa / 1e6;
+  d["fin"]["voxel_field"]["points"][1].erase("rigid_fraction");
+  d["fin"]["voxel_field"]["points"][1]["modulus_mpa"] = target_mpa;
+  const FinDesign by_modulus = design_from_json(d, "d.json", &j850());
+  const double phi = by_modulus.fin.voxel_field.points[1].rigid_fraction;
+  EXPECT_NEAR(phi, 0.6, 1e-9);
+  EXPECT_NEAR(blend_material(f, phi).youngs_modulus_pa / 1e6, target_mpa, 1e-9 * target_mpa);
+  EXPECT_NEAR(simulate(make_model(by_modulus)).mean_speed_m_s,
+              simulate(make_model(by_fraction)).mean_speed_m_s,
+              1e-6 * simulate(make_model(by_fraction)).mean_speed_m_s);
+  const auto error_of = [&](const nlohmann::json& point) {
+    nlohmann::json bad = d;
+    bad["fin"]["voxel_field"]["points"][1] = point;
+    try {
+      design_from_json(bad, "d.json", &j850());
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  const std::string above = error_of({{"chord_fraction", 0.5}, {"modulus_mpa", 5000}});
+  EXPECT_NE(above.find("fin.voxel_field.points[1].modulus_mpa: 5000 is out of range"), std::string::npos)
+      << above;
+  EXPECT_NE(above.find("MPa: the blend of FLX2040 and RGD835 from phi 0 to 1"), std::string::npos) << above;
+  const std::string both = error_of({{"chord_fraction", 0.5}, {"modulus_mpa", 50}, {"rigid_fraction", 0.5}});
+  EXPECT_NE(both.find("points[1].modulus_mpa: given beside rigid_fraction"), std::string::npos) << both;
+  const std::string neither = error_of({{"chord_fraction", 0.5}});
+  EXPECT_NE(neither.find("points[1].rigid_fraction: missing"), std::string::npos) << neither;
+}
+
 TEST(VoxelStack, OneLayerAPngAtThePitchTheFractionWrittenAndTheFinReadBack) {
   const FinDesign d = voxel_fin();
   VoxelStackOptions o;
