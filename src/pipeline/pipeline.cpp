@@ -135,9 +135,20 @@ void stage_evolve(const PipelineDef& p, const PipelineOptions& o, const fs::path
   run_evolution(p.experiment, e);
 }
 
+// The resins the materials are jetted from: the loaded ones where the printer has a state (a slot that
+// FLX980 or FLX930 fills is FLX930 on a printer loaded with it), else the fewest that make them all.
 std::string joined_resins(const MaterialDatabase& db, const std::vector<const Material*>& materials) {
+  std::vector<std::string> resins;
+  if (db.printer().loaded_resins.empty()) {
+    resins = resins_needed(materials);
+  } else {
+    for (const Material* m : materials)
+      for (const std::string& r : db.resins_for(*m))
+        if (std::find(resins.begin(), resins.end(), r) == resins.end()) resins.push_back(r);
+    std::sort(resins.begin(), resins.end());
+  }
   std::string out;
-  for (const auto& r : resins_needed(materials)) {
+  for (const auto& r : resins) {
     const Material* m = db.find(r);
     out += (out.empty() ? "" : " and ") + r + (m ? " (" + m->name + ")" : "");
   }

@@ -37,6 +37,11 @@ TEST(PipelineGraded, EndsWithAMultiMaterialPartPerMaterialStlsATrialPlanAndARepo
   const nlohmann::json matches = read_json_file((dir / "match" / "matches.json").string());
   EXPECT_TRUE(matches.at("graded").get<bool>());
   EXPECT_EQ(matches.at("bands").size(), 3u);
+  // The resins it names are the ones loaded (FLX930 + RGD835), not the data sheet's first choice of a
+  // slot either Tango fills (FLX980).
+  const std::string said = read_json_file((dir / "match" / "printable_design.json").string())["description"];
+  EXPECT_NE(said.find("FLX930 (TangoPlus)"), std::string::npos) << said;
+  EXPECT_EQ(said.find("FLX980"), std::string::npos) << said;
   const ReadThreeMf fin = read_3mf((dir / "export" / "fin.3mf").string());
   ASSERT_EQ(fin.parts.size(), 1u);
   EXPECT_GE(fin.parts[0].second.size(), 2u);  // the bands (merged where one material) and the tab
