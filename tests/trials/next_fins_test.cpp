@@ -101,13 +101,13 @@ TEST(NextChoice, SkipsSwumFinsAndPicksTheOptimumFirstThenByPredictionVariance) {
   o.fins = 4;
   o.settle_s = 0.0;  // 10 s a simulation: a test's budget
   o.threads = 2;
-  o.measured = {designs[1]};
+  o.measured = {designs[0]};
   const NextChoice choice =
       choose_next_fins(default_material_database(), cal, given_candidates(cal, designs, names), o);
   ASSERT_EQ(choice.picks.size(), 3u);  // four candidates, one swum
-  EXPECT_TRUE(choice.measured[1]);
-  EXPECT_EQ(std::count(choice.picks.begin(), choice.picks.end(), 1u), 0);
-  ASSERT_NE(choice.optimum, 1u);  // FLX9895-DM is the fastest of the four
+  EXPECT_TRUE(choice.measured[0]);
+  EXPECT_EQ(std::count(choice.picks.begin(), choice.picks.end(), 0u), 0);
+  ASSERT_NE(choice.optimum, 0u);  // FLX9885-DM is the fastest of the four on this calibration
   EXPECT_EQ(choice.picks.front(), choice.optimum);
   EXPECT_EQ(choice.gain_key, "prediction_variance_gain");
   for (const double g : choice.gain) EXPECT_GE(g, 0.0);
