@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <type_traits>
 
 #include "evolve/field_errors.h"
 
@@ -18,17 +19,77 @@ struct Overloaded : F... {
   using F::operator()...;
 };
 
+// Each algorithm's numeric keys, one row each (MuJoCo's field-table idea): reading, writing and the
+// refusal of another algorithm's keys all walk it.
+template <class P>
+struct SettingKey {
+  const char* key;
+  int P::*whole = nullptr;
+  double P::*real = nullptr;
+};
+
+template <class P>
+const std::vector<SettingKey<P>>& setting_keys();
+template <>
+const std::vector<SettingKey<HillClimberParams>>& setting_keys() {
+  static const std::vector<SettingKey<HillClimberParams>> k = {
+      {"evaluations", &HillClimberParams::evaluations}};
+  return k;
+}
+template <>
+const std::vector<SettingKey<GeneticParams>>& setting_keys() {
+  using P = GeneticParams;
+  static const std::vector<SettingKey<P>> k = {{"population", &P::population},
+                                               {"generations", &P::generations},
+                                               {"tournament_size", &P::tournament_size},
+                                               {"elite_fraction", nullptr, &P::elite_fraction},
+                                               {"crossover_rate", nullptr, &P::crossover_rate},
+                                               {"mutation_rate", nullptr, &P::mutation_rate}};
+  return k;
+}
+template <>
+const std::vector<SettingKey<CmaesParams>>& setting_keys() {
+  using P = CmaesParams;
+  static const std::vector<SettingKey<P>> k = {{"population", &P::population},
+                                               {"generations", &P::generations},
+                                               {"initial_step_fraction", nullptr, &P::initial_step},
+                                               {"restarts", &P::max_restarts},
+                                               {"tolerance_x_fraction", nullptr, &P::tolerance_x},
+                                               {"tolerance_fitness", nullptr, &P::tolerance_fun}};
+  return k;
+}
+template <>
+const std::vector<SettingKey<Nsga2Params>>& setting_keys() {
+  using P = Nsga2Params;
+  static const std::vector<SettingKey<P>> k = {{"population", &P::population},
+                                               {"generations", &P::generations},
+                                               {"crossover_rate", nullptr, &P::crossover_rate},
+                                               {"mutation_rate", nullptr, &P::mutation_rate},
+                                               {"crossover_eta", nullptr, &P::crossover_eta},
+                                               {"mutation_eta", nullptr, &P::mutation_eta}};
+  return k;
+}
+
+// The hill climber and the GA bring a point back into the bounds by a rule; CMA-ES and NSGA-II handle
+// bounds themselves. NSGA-II reads the problem's objectives.
+template <class P>
+constexpr bool kHasBoundsRule = std::is_same_v<P, HillClimberParams> || std::is_same_v<P, GeneticParams>;
+
+template <class P>
+std::vector<std::string> keys_of() {
+  std::vector<std::string> out;
+  for (const auto& k : setting_keys<P>()) out.push_back(k.key);
+  if constexpr (kHasBoundsRule<P>) out.push_back("bounds_rule");
+  if constexpr (std::is_same_v<P, Nsga2Params>)
+    out.insert(out.end(), {"objectives", "hypervolume_reference"});
+  return out;
+}
+
 // The keys each algorithm reads, in the order of kAlgorithmNames: a key of another algorithm is refused,
 // so a setting that would do nothing (or a typo'd algorithm) is caught.
 const std::vector<std::vector<std::string>>& algorithm_keys() {
   static const std::vector<std::vector<std::string>> keys = {
-      {"evaluations", "bounds_rule"},
-      {"population", "generations", "tournament_size", "elite_fraction", "crossover_rate", "mutation_rate",
-       "bounds_rule"},
-      {"population", "generations", "initial_step_fraction", "restarts", "tolerance_x_fraction",
-       "tolerance_fitness"},
-      {"population", "generations", "crossover_rate", "mutation_rate", "crossover_eta", "mutation_eta",
-       "objectives", "hypervolume_reference"}};
+      keys_of<HillClimberParams>(), keys_of<GeneticParams>(), keys_of<CmaesParams>(), keys_of<Nsga2Params>()};
   return keys;
 }
 
@@ -89,39 +150,13 @@ void read_objectives(JsonObjectReader& r, ExperimentDef& e) {
 
 // Each algorithm's keys; the defaults that depend on the genome (CMA-ES's lambda, NSGA-II's mutation
 // rate) are resolved here, so that files and checkpoints state what ran.
-void read_settings(JsonObjectReader& r, HillClimberParams& p, int) {
-  r.integer("evaluations", p.evaluations);
-  read_bounds_rule(r, p.bounds_rule);
-}
-
-void read_settings(JsonObjectReader& r, GeneticParams& p, int) {
-  r.integer("population", p.population);
-  r.integer("generations", p.generations);
-  r.integer("tournament_size", p.tournament_size);
-  r.number("elite_fraction", p.elite_fraction);
-  r.number("crossover_rate", p.crossover_rate);
-  r.number("mutation_rate", p.mutation_rate);
-  read_bounds_rule(r, p.bounds_rule);
-}
-
-void read_settings(JsonObjectReader& r, CmaesParams& p, int genes) {
-  p.population = default_cmaes_population(genes);
-  r.integer("population", p.population);
-  r.integer("generations", p.generations);
-  r.number("initial_step_fraction", p.initial_step);
-  r.integer("restarts", p.max_restarts);
-  r.number("tolerance_x_fraction", p.tolerance_x);
-  r.number("tolerance_fitness", p.tolerance_fun);
-}
-
-void read_settings(JsonObjectReader& r, Nsga2Params& p, int genes) {
-  p.mutation_rate = 1.0 / genes;
-  r.integer("population", p.population);
-  r.integer("generations", p.generations);
-  r.number("crossover_rate", p.crossover_rate);
-  r.number("mutation_rate", p.mutation_rate);
-  r.number("crossover_eta", p.crossover_eta);
-  r.number("mutation_eta", p.mutation_eta);
+template <class P>
+void read_settings(JsonObjectReader& r, P& p, int genes) {
+  if constexpr (std::is_same_v<P, CmaesParams>) p.population = default_cmaes_population(genes);
+  if constexpr (std::is_same_v<P, Nsga2Params>) p.mutation_rate = 1.0 / genes;
+  for (const auto& k : setting_keys<P>())
+    k.whole != nullptr ? r.integer(k.key, p.*k.whole) : r.number(k.key, p.*k.real);
+  if constexpr (kHasBoundsRule<P>) read_bounds_rule(r, p.bounds_rule);
 }
 
 void check_population(int population, int generations, int min_population) {
@@ -170,37 +205,12 @@ void check(const Nsga2Params& p) {
     if (!(eta >= 0 && eta <= 1000)) reject(key, str(eta), "0 .. 1000");
 }
 
-void write(const HillClimberParams& p, nlohmann::json& j) {
-  j["evaluations"] = p.evaluations;
-  j["bounds_rule"] = p.bounds_rule == BoundsRule::kReflect ? "reflect" : "clamp";
-}
-
-void write(const GeneticParams& p, nlohmann::json& j) {
-  j["population"] = p.population;
-  j["generations"] = p.generations;
-  j["tournament_size"] = p.tournament_size;
-  j["elite_fraction"] = p.elite_fraction;
-  j["crossover_rate"] = p.crossover_rate;
-  j["mutation_rate"] = p.mutation_rate;
-  j["bounds_rule"] = p.bounds_rule == BoundsRule::kReflect ? "reflect" : "clamp";
-}
-
-void write(const CmaesParams& p, nlohmann::json& j) {
-  j["population"] = p.population;
-  j["generations"] = p.generations;
-  j["initial_step_fraction"] = p.initial_step;
-  j["restarts"] = p.max_restarts;
-  j["tolerance_x_fraction"] = p.tolerance_x;
-  j["tolerance_fitness"] = p.tolerance_fun;
-}
-
-void write(const Nsga2Params& p, nlohmann::json& j) {
-  j["population"] = p.population;
-  j["generations"] = p.generations;
-  j["crossover_rate"] = p.crossover_rate;
-  j["mutation_rate"] = p.mutation_rate;
-  j["crossover_eta"] = p.crossover_eta;
-  j["mutation_eta"] = p.mutation_eta;
+template <class P>
+void write(const P& p, nlohmann::json& j) {
+  for (const auto& k : setting_keys<P>())
+    k.whole != nullptr ? (j[k.key] = p.*k.whole) : (j[k.key] = p.*k.real);
+  if constexpr (kHasBoundsRule<P>)
+    j["bounds_rule"] = p.bounds_rule == BoundsRule::kReflect ? "reflect" : "clamp";
 }
 
 void write_objectives(const ExperimentDef& e, nlohmann::json& j) {
