@@ -4,6 +4,13 @@
 
 namespace finforge {
 
+const PropertyRange* Material::bending_modulus() const {
+  // A fin bends: where the sheet measured the grade in bending, that is the modulus it bends with.
+  // A rubber-like grade publishes none (its modulus is derived from Shore A), so it keeps Young's.
+  if (!modulus_pa) return nullptr;
+  return flexural_modulus_pa ? &*flexural_modulus_pa : &*modulus_pa;
+}
+
 FinMaterial fin_material(const Material& m) {
   FinMaterial out;
   out.code = m.code;
@@ -11,9 +18,9 @@ FinMaterial fin_material(const Material& m) {
   out.density_kg_m3 = m.nominal_density_kg_m3();
   out.poisson_ratio = m.poisson_ratio ? m.poisson_ratio->value : 0.0;
   out.loss_factor = m.loss_factor ? m.loss_factor->value : 0.0;
-  if (m.modulus_pa) {
-    out.modulus_min_pa = m.modulus_pa->min;
-    out.modulus_max_pa = m.modulus_pa->max;
+  if (const PropertyRange* e = m.bending_modulus()) {
+    out.modulus_min_pa = e->min;
+    out.modulus_max_pa = e->max;
   }
   if (m.density_kg_m3) {
     out.density_min_kg_m3 = m.density_kg_m3->min;

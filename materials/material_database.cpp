@@ -323,7 +323,8 @@ std::vector<std::string> resins_needed(const std::vector<const Material*>& mater
 }
 
 double Material::nominal_modulus_pa() const {
-  return modulus_pa ? std::sqrt(modulus_pa->min * modulus_pa->max) : 0.0;
+  const PropertyRange* e = bending_modulus();
+  return e ? std::sqrt(e->min * e->max) : 0.0;
 }
 
 double Material::nominal_density_kg_m3() const {
@@ -475,6 +476,7 @@ nlohmann::json material_to_json(const Material& m) {
   if (m.modulus_pa) {
     j["youngs_modulus_mpa"] = range(*m.modulus_pa, 1e6);
     j["nominal_modulus_mpa"] = m.nominal_modulus_pa() / 1e6;
+    j["bending_modulus"] = m.bends_with_flexural_modulus() ? "flexural" : "youngs";
   }
   if (m.shore) {
     j["shore"] = range(*m.shore, 1.0);

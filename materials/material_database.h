@@ -48,27 +48,33 @@ struct MaterialBase {
 };
 
 struct Material {
-  std::string code;                         // Stratasys code, unique per generation: "RGD835", "FLX9870-DM"
-  std::vector<std::string> aliases;         // other codes the data sheet gives the same material
-  std::string name;                         // "VeroWhitePlus"
-  std::string family;                       // "Vero rigid", "rubber-like digital", ...
-  std::string generation = "any";           // the resins it assumes loaded: "tango", "agilus30" or "any"
-  bool digital = false;                     // mixed by the printer from `bases`
-  std::vector<MaterialBase> bases;          // digital materials only
-  bool printable_alone = true;              // false: only a component of a digital material
-  std::optional<PropertyRange> modulus_pa;  // Young's modulus, Pa; absent only if not printable alone
-  std::optional<PropertyRange> shore;       // hardness points
-  char shore_scale = 0;                     // 'A' or 'D'
+  std::string code;                  // Stratasys code, unique per generation: "RGD835", "FLX9870-DM"
+  std::vector<std::string> aliases;  // other codes the data sheet gives the same material
+  std::string name;                  // "VeroWhitePlus"
+  std::string family;                // "Vero rigid", "rubber-like digital", ...
+  std::string generation = "any";    // the resins it assumes loaded: "tango", "agilus30" or "any"
+  bool digital = false;              // mixed by the printer from `bases`
+  std::vector<MaterialBase> bases;   // digital materials only
+  bool printable_alone = true;       // false: only a component of a digital material
+  std::optional<PropertyRange>
+      modulus_pa;                      // Young's (tensile) modulus, Pa; absent only if not printable alone
+  std::optional<PropertyRange> shore;  // hardness points
+  char shore_scale = 0;                // 'A' or 'D'
   std::optional<PropertyRange> density_kg_m3;
   std::optional<PropertyValue> poisson_ratio;  // 0 .. 0.5
   std::optional<PropertyValue> loss_factor;    // tan delta near 1 Hz at 20-25 C
-  // The data sheet's other columns, where published: not used by the simulator (tensile, D-638 / D-412;
-  // flexural, D-790; docs/materials.md), kept as limits: elongation as a fraction (0.55 = 55 %).
+  // The data sheet's other columns, where published (tensile, D-638 / D-412; flexural, D-790;
+  // docs/materials.md): strength and elongation are kept as limits (elongation as a fraction, 0.55 =
+  // 55 %); the flexural modulus, where published, is the one the fin bends with (bending_modulus()).
   std::optional<PropertyRange> tensile_strength_pa, elongation_at_break, flexural_modulus_pa;
   std::string note;
   std::array<double, 3> display_rgb{0.8, 0.8, 0.8};  // 0..1, for 3MF display colours and figures
 
-  // The log-midpoint sqrt(min max) of the modulus range, Pa: the "nominal" modulus everywhere.
+  // The modulus range a fin of this material bends with: the flexural modulus (D-790, a bending test)
+  // where the data sheet publishes one, else Young's modulus; nullptr when it has neither.
+  const PropertyRange* bending_modulus() const;
+  bool bends_with_flexural_modulus() const { return flexural_modulus_pa && modulus_pa; }
+  // The log-midpoint sqrt(min max) of bending_modulus(), Pa: the "nominal" modulus everywhere.
   double nominal_modulus_pa() const;
   // Midpoint of the density range, or the fin default (Vero's 1170 kg/m^3) if unknown.
   double nominal_density_kg_m3() const;

@@ -64,14 +64,15 @@ void add_stiffness_reach(const PrinterProfile& printer, const FinDesign& design,
   }
   const double thin = std::max(1e-5, m.printed_thickness_m + printer.thickness_error_min_m);
   const double thick = m.printed_thickness_m + printer.thickness_error_max_m;
-  m.stiffness_log_spread = std::log(mat.modulus_pa->max / mat.modulus_pa->min) + 3.0 * std::log(thick / thin);
+  const PropertyRange& e = *mat.bending_modulus();
+  m.stiffness_log_spread = std::log(e.max / e.min) + 3.0 * std::log(thick / thin);
 }
 
 // The cases for one material: nominal first, then the modulus range ends (and, robust, the thickness
 // error ends and random draws).
 std::vector<Case> cases_for(const Material& m, double thickness_m, const PrinterProfile& printer,
                             const MatchOptions& options, std::size_t material_index) {
-  const double lo = m.modulus_pa->min, hi = m.modulus_pa->max, mid = m.nominal_modulus_pa();
+  const double lo = m.bending_modulus()->min, hi = m.bending_modulus()->max, mid = m.nominal_modulus_pa();
   std::vector<Case> cases{{mid, thickness_m}, {lo, thickness_m}, {hi, thickness_m}};
   if (!options.robust) return cases;
   const double thin = std::max(1e-5, thickness_m + printer.thickness_error_min_m);
@@ -97,16 +98,16 @@ bool same_value(const std::optional<PropertyValue>& a, const std::optional<Prope
 
 // Every number the simulator and the printer read is the same: the fin cannot tell them apart.
 bool same_material(const Material& a, const Material& b, const MaterialDatabase& db) {
-  return same_range(a.modulus_pa, b.modulus_pa) && same_range(a.shore, b.shore) &&
-         a.shore_scale == b.shore_scale && same_range(a.density_kg_m3, b.density_kg_m3) &&
-         same_value(a.poisson_ratio, b.poisson_ratio) && same_value(a.loss_factor, b.loss_factor) &&
-         db.resins_for(a) == db.resins_for(b);
+  return same_range(a.modulus_pa, b.modulus_pa) && same_range(a.flexural_modulus_pa, b.flexural_modulus_pa) &&
+         same_range(a.shore, b.shore) && a.shore_scale == b.shore_scale &&
+         same_range(a.density_kg_m3, b.density_kg_m3) && same_value(a.poisson_ratio, b.poisson_ratio) &&
+         same_value(a.loss_factor, b.loss_factor) && db.resins_for(a) == db.resins_for(b);
 }
 
 }  // namespace
 
 double log_modulus_distance(const Material& material, double target_pa) {
-  const PropertyRange& r = *material.modulus_pa;
+  const PropertyRange& r = *material.bending_modulus();
   if (target_pa < r.min) return std::log(r.min / target_pa);
   if (target_pa > r.max) return std::log(target_pa / r.max);
   return 0.0;
@@ -158,7 +159,7 @@ MatchReport rank_materials(const MaterialDatabase& db, double target_pa) {
   });
   const MaterialMatch& best = report.matches.front();
   if (!best.contains_target) {
-    const auto& r = *best.material->modulus_pa;
+    const auto& r = *best.material->bending_modulus();
     report.warning = "no material's range contains " + mpa(target_pa) + "; nearest is " +
                      best.material->code + " (" + mpa(r.min) + " .. " + mpa(r.max) + ", a factor " +
                      factor_text(best.log_distance) + " away): print it at the stiffness-matched thickness";
@@ -419,13 +420,14 @@ nlohmann::json match_report_to_json(const MatchReport& report) {
   j["ranking"] = report.ranking;
   j["matches"] = nlohmann::json::array();
   for (const MaterialMatch& m : report.matches) {
-    const PropertyRange& e = *m.material->modulus_pa;
+    const PropertyRange& e = *m.material->bending_modulus();
     nlohmann::json row{{"code", m.material->code},
                        {"name", m.material->name},
                        {"family", m.material->family},
                        {"e_min_mpa", e.min / 1e6},
                        {"e_max_mpa", e.max / 1e6},
                        {"e_nominal_mpa", m.material->nominal_modulus_pa() / 1e6},
+                       {"bending_modulus", m.material->bends_with_flexural_modulus() ? "flexural" : "youngs"},
                        {"provenance", provenance_name(e.provenance)},
                        {"contains_target", m.contains_target},
                        {"log_distance", m.log_distance},

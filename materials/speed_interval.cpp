@@ -108,10 +108,10 @@ Plan variants(const MaterialDatabase& db, const FinDesign& d, std::vector<FinDes
   } else if (!d.fin.bands.empty()) {
     band_sources(d, p, out);
   } else if (const Material* m = d.fin.material.code.empty() ? nullptr : db.find(d.fin.material.code);
-             m != nullptr && m->modulus_pa && m->modulus_pa->max > m->modulus_pa->min) {
+             m != nullptr && m->bending_modulus() && m->bending_modulus()->max > m->bending_modulus()->min) {
     p.modulus_sources.push_back(d.fin.material.code);
     add_pair(out, d, [m](FinDesign& v, bool high) {
-      v.fin.material.youngs_modulus_pa = high ? m->modulus_pa->max : m->modulus_pa->min;
+      v.fin.material.youngs_modulus_pa = high ? m->bending_modulus()->max : m->bending_modulus()->min;
     });
   }
   if (printed_from_database(db, d)) {

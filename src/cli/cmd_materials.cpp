@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <iomanip>
 #include <iostream>
 #include <memory>
@@ -65,7 +66,10 @@ int run_list(const MaterialsArgs& a) {
     if (m.modulus_pa)
       std::cout << std::setw(18) << range_text(*m.modulus_pa, 1e6)
                 << provenance_name(m.modulus_pa->provenance)
-                << (m.modulus_pa->status.empty() ? "" : " (" + m.modulus_pa->status + ")");
+                << (m.modulus_pa->status.empty() ? "" : " (" + m.modulus_pa->status + ")")
+                << (m.bends_with_flexural_modulus()
+                        ? "; bends with its flexural " + range_text(*m.flexural_modulus_pa, 1e6)
+                        : "");
     else
       std::cout << std::setw(18) << "-"
                 << "component only";
@@ -107,7 +111,7 @@ int run_show(const MaterialsArgs& a) {
   }
   line("Shore hardness", m.shore, 1.0, std::string("Shore ") + (m.shore_scale ? m.shore_scale : '?'));
   line("density", m.density_kg_m3, 1000.0, "g/cm^3");
-  line("flexural modulus (not simulated)", m.flexural_modulus_pa, 1e6, "MPa");
+  line("flexural modulus (the fin bends with it)", m.flexural_modulus_pa, 1e6, "MPa");
   line("tensile strength", m.tensile_strength_pa, 1e6, "MPa");
   line("elongation at break", m.elongation_at_break, 0.01, "%");
   if (m.modulus_pa && !m.modulus_pa->formula.empty())  // a rubber's; a rigid grade's yields first
@@ -119,6 +123,44 @@ int run_show(const MaterialsArgs& a) {
                 << v->source << '\n';
   if (!m.note.empty()) std::cout << "  note: " << m.note << '\n';
   return 0;
+}
+
+// The match's rows: code, name, the range the fin bends with, containment, and the predictions if any.
+void print_match_table(const MatchReport& report, bool with_design) {
+  std::size_t code_w = 4, name_w = 4;  // as wide as the longest entry shown, and two spaces
+  for (const auto& m : report.matches)
+    code_w = std::max(code_w, m.material->code.size()), name_w = std::max(name_w, m.material->name.size());
+  const auto w = [](std::size_t width) { return std::setw(static_cast<int>(width + 2)); };
+  std::cout << std::left << w(code_w) << "code" << w(name_w) << "name" << std::setw(18) << "E (MPa)"
+            << std::setw(10) << "contains" << std::setw(9) << "log dist";
+  if (with_design)
+    std::cout << std::setw(14) << "thickness mm"
+              << "speed cm/s (min nominal max)";
+  std::cout << '\n';
+  for (const auto& m : report.matches) {
+    std::cout << w(code_w) << m.material->code << w(name_w) << m.material->name << std::setw(18)
+              << range_text(*m.material->bending_modulus(), 1e6) +
+                     (m.material->bends_with_flexural_modulus() ? " flex" : "")
+              << std::setw(10) << (m.contains_target ? "yes" : "no") << std::setw(9) << std::setprecision(3)
+              << m.log_distance;
+    if (m.predicted) {
+      std::ostringstream t, v;
+      t << std::setprecision(3) << m.printed_thickness_m * 1e3 << (m.thickness_warning.empty() ? "" : " !");
+      v << std::fixed << std::setprecision(2) << m.predicted->min_cm_s << ' ' << m.predicted->nominal_cm_s
+        << ' ' << m.predicted->max_cm_s << (m.predicted->all_valid ? "" : " (a case diverged)");
+      std::cout << std::setw(14) << t.str() << v.str();
+    }
+    std::cout << '\n';
+    if (!m.thickness_warning.empty()) std::cout << "    ! " << m.thickness_warning << '\n';
+    if (!m.same_as.empty()) {
+      std::cout << "    = the same numbers as";
+      for (const auto& code : m.same_as) std::cout << ' ' << code;
+      std::cout << '\n';
+    }
+  }
+  if (std::any_of(report.matches.begin(), report.matches.end(),
+                  [](const MaterialMatch& m) { return m.material->bends_with_flexural_modulus(); }))
+    std::cout << "flex: the data sheet's flexural modulus (D-790), the one a fin bends with\n";
 }
 
 int run_match(MaterialsArgs a) {
@@ -167,35 +209,7 @@ int run_match(MaterialsArgs a) {
     std::cerr << "warning: " << report.warning << (design ? "" : " (give --design to see it)") << '\n';
   std::cout << "target modulus " << std::setprecision(4) << target / 1e6 << " MPa, ranked by "
             << report.ranking << '\n';
-  std::size_t code_w = 4, name_w = 4;  // as wide as the longest entry shown, and two spaces
-  for (const auto& m : report.matches)
-    code_w = std::max(code_w, m.material->code.size()), name_w = std::max(name_w, m.material->name.size());
-  const auto w = [](std::size_t width) { return std::setw(static_cast<int>(width + 2)); };
-  std::cout << std::left << w(code_w) << "code" << w(name_w) << "name" << std::setw(18) << "E (MPa)"
-            << std::setw(10) << "contains" << std::setw(9) << "log dist";
-  if (design)
-    std::cout << std::setw(14) << "thickness mm"
-              << "speed cm/s (min nominal max)";
-  std::cout << '\n';
-  for (const auto& m : report.matches) {
-    std::cout << w(code_w) << m.material->code << w(name_w) << m.material->name << std::setw(18)
-              << range_text(*m.material->modulus_pa, 1e6) << std::setw(10)
-              << (m.contains_target ? "yes" : "no") << std::setw(9) << std::setprecision(3) << m.log_distance;
-    if (m.predicted) {
-      std::ostringstream t, v;
-      t << std::setprecision(3) << m.printed_thickness_m * 1e3 << (m.thickness_warning.empty() ? "" : " !");
-      v << std::fixed << std::setprecision(2) << m.predicted->min_cm_s << ' ' << m.predicted->nominal_cm_s
-        << ' ' << m.predicted->max_cm_s << (m.predicted->all_valid ? "" : " (a case diverged)");
-      std::cout << std::setw(14) << t.str() << v.str();
-    }
-    std::cout << '\n';
-    if (!m.thickness_warning.empty()) std::cout << "    ! " << m.thickness_warning << '\n';
-    if (!m.same_as.empty()) {
-      std::cout << "    = the same numbers as";
-      for (const auto& code : m.same_as) std::cout << ' ' << code;
-      std::cout << '\n';
-    }
-  }
+  print_match_table(report, design.has_value());
   return 0;
 }
 

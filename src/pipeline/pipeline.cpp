@@ -166,8 +166,8 @@ void record_graded_bands(const MaterialDatabase& db, const FinDesign& best, cons
                      {"name", m.name},
                      {"start_fraction", start},
                      {"end_fraction", b.end_fraction},
-                     {"modulus_min_mpa", m.modulus_pa->min / 1e6},
-                     {"modulus_max_mpa", m.modulus_pa->max / 1e6}});
+                     {"modulus_min_mpa", m.bending_modulus()->min / 1e6},
+                     {"modulus_max_mpa", m.bending_modulus()->max / 1e6}});
     start = b.end_fraction;
   }
   FinDesign printable = best;

@@ -40,9 +40,8 @@ struct Lab {
     FinDesign t = design;
     const Material* m = db.find(design.fin.material.code);
     std::uniform_real_distribution<double> u(0.0, 1.0);
-    if (m != nullptr && m->modulus_pa && !as_drawn)
-      t.fin.material.youngs_modulus_pa =
-          m->modulus_pa->min + u(rng) * (m->modulus_pa->max - m->modulus_pa->min);
+    if (const PropertyRange* e = m ? m->bending_modulus() : nullptr; e && !as_drawn)
+      t.fin.material.youngs_modulus_pa = e->min + u(rng) * (e->max - e->min);
     const PrinterProfile& p = db.printer();
     if (!as_drawn)
       t.fin.thickness_m +=

@@ -25,8 +25,8 @@ PartBand band_of(const MaterialDatabase& db, const FinMaterial& m, double from, 
   PartBand b{m.code, "", from, to, m.modulus_min_pa, m.modulus_max_pa};
   if (const Material* found = m.code.empty() ? nullptr : db.find(m.code)) {
     b.name = found->name;
-    if (found->modulus_pa && !b.modulus_max_pa)
-      b.modulus_min_pa = found->modulus_pa->min, b.modulus_max_pa = found->modulus_pa->max;
+    if (const PropertyRange* e = found->bending_modulus(); e && !b.modulus_max_pa)
+      b.modulus_min_pa = e->min, b.modulus_max_pa = e->max;
   }
   return b;
 }

@@ -248,6 +248,42 @@ TEST(MaterialMatch, TargetInsideARangeRanksTheNearestNominalFirst) {
     EXPECT_LE(r.matches[i - 1].log_distance, r.matches[i].log_distance);
 }
 
+TEST(MaterialMatch, AFinBendsWithTheSheetsFlexuralModulusWhereItIsPublished) {
+  const MaterialDatabase& db = default_material_database();
+  // VeroWhitePlus + Tango: tensile 1700-2300 MPa, flexural (a bending test) 1500-2500 MPa.
+  const Material& blend = db.at("RGD8505-DM");
+  ASSERT_TRUE(blend.flexural_modulus_pa && blend.modulus_pa);
+  EXPECT_EQ(blend.bending_modulus(), &*blend.flexural_modulus_pa);
+  const FinMaterial fin = fin_material(blend);
+  EXPECT_DOUBLE_EQ(fin.modulus_min_pa, 1500e6);
+  EXPECT_DOUBLE_EQ(fin.modulus_max_pa, 2500e6);
+  EXPECT_DOUBLE_EQ(fin.youngs_modulus_pa, std::sqrt(1500e6 * 2500e6));
+  EXPECT_DOUBLE_EQ(blend.modulus_pa->min, 1700e6);  // Young's is kept, for what it is
+  // 1.6 GPa lies in the flexural range, not in the tensile one: the match says the grade contains it.
+  const MatchReport r = rank_materials(db, 1.6e9);
+  const auto row = std::find_if(r.matches.begin(), r.matches.end(),
+                                [](const MaterialMatch& m) { return m.material->code == "RGD8505-DM"; });
+  ASSERT_NE(row, r.matches.end());
+  EXPECT_TRUE(row->contains_target);
+  // A grade with no flexural value (a rubber-like blend, a base resin) bends with Young's modulus.
+  for (const char* code : {"FLX9895-DM", "RGD835"}) {
+    const Material& m = db.at(code);
+    EXPECT_EQ(m.bending_modulus(), &*m.modulus_pa) << code;
+    EXPECT_DOUBLE_EQ(fin_material(m).youngs_modulus_pa, std::sqrt(m.modulus_pa->min * m.modulus_pa->max));
+  }
+  // Two grades of one tensile range but different flexural ranges are not the same material.
+  const MaterialDatabase any = db.with_loaded_resins({"any"}, "resins");
+  const MatchReport near = rank_materials(any, 2.5e9);
+  for (const MaterialMatch& m : near.matches)
+    for (const std::string& other : m.same_as) {
+      const Material& o = any.at(other);
+      EXPECT_EQ(o.flexural_modulus_pa.has_value(), m.material->flexural_modulus_pa.has_value()) << other;
+      if (o.flexural_modulus_pa) {
+        EXPECT_EQ(o.flexural_modulus_pa->min, m.material->flexural_modulus_pa->min) << other;
+      }
+    }
+}
+
 TEST(MaterialMatch, OneMegapascalLandsOnTheSoftestRubberLikeBlend) {
   const MatchReport r = rank_materials(default_material_database(), 1e6);
   EXPECT_NE(r.matches.front().material->family.find("rubber-like"), std::string::npos);
