@@ -27,10 +27,20 @@ Vec3 inverse_mass_times(const ChainBodyState& b, const Vec3& u) {
   return Vec3(b.inverse_mass * u.x(), b.inverse_mass * u.y(), b.inverse_yaw_inertia * u.z());
 }
 
-// J W J'^T for one body, W its diagonal inverse mass: the body's share of a block of A.
+// J W J'^T for one body, W its diagonal inverse mass: the body's share of a block of A. Both Jacobians are
+// s [[1, 0, -a_y], [0, 1, a_x], [0, 0, 1]] (s = +1 for the parent's rows, -1 for the child's), so the
+// product is written out on their non-zero entries: the same sums in the same order as the dense
+// (J W) J'^T, so the same bits, for a quarter of its work.
 Mat3 through_body(const Mat3& j, const ChainBodyState& b, const Mat3& j_other) {
-  const Eigen::DiagonalMatrix<double, 3> w(b.inverse_mass, b.inverse_mass, b.inverse_yaw_inertia);
-  return j * w * j_other.transpose();
+  const double m = b.inverse_mass, i = b.inverse_yaw_inertia;
+  const double jx = j(0, 2) * i, jy = j(1, 2) * i, jz = j(2, 2) * i;        // J's third column times 1/I
+  const double lx = j(0, 0) * m, ly = j(1, 1) * m;                          // J's diagonal times 1/m
+  const double ox = j_other(0, 2), oy = j_other(1, 2), oz = j_other(2, 2);  // J''s third column
+  Mat3 out;
+  out << lx * j_other(0, 0) + jx * ox, jx * oy, jx * oz,  //
+      jy * ox, ly * j_other(1, 1) + jy * oy, jy * oz,     //
+      jz * ox, jz * oy, jz * oz;
+  return out;
 }
 
 }  // namespace

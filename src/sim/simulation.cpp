@@ -212,6 +212,10 @@ void OdeWorld::make_chain_joints(const FishModel& model, double tail_x) {
     // the bodies together, not as N + 1 islands each with its own set-up.
     dJointAttach(dJointCreateAMotor(world.get(), nullptr), parent, segments[i]);
   }
+  // The chain step keeps every body exactly in the plane (angular velocity along z, a rotation about z),
+  // where ODE's gyroscopic term w x (I w) is exactly zero: skipping it saves its per-body products and
+  // changes no bit.
+  for (const dBodyID b : bodies) dBodySetGyroscopicMode(b, 0);
   const double erp = dWorldGetERP(world.get()), cfm = dWorldGetCFM(world.get());
   chain = std::make_unique<OdeChainStep>(std::move(bodies), std::move(joints), erp, cfm, cfm,
                                          model.design.gait.servo_torque_limit_n_m);
