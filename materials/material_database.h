@@ -48,18 +48,17 @@ struct MaterialBase {
 };
 
 struct Material {
-  std::string code;                  // Stratasys code, unique per generation: "RGD835", "FLX9870-DM"
-  std::vector<std::string> aliases;  // other codes the data sheet gives the same material
-  std::string name;                  // "VeroWhitePlus"
-  std::string family;                // "Vero rigid", "rubber-like digital", ...
-  std::string generation = "any";    // the resins it assumes loaded: "tango", "agilus30" or "any"
-  bool digital = false;              // mixed by the printer from `bases`
-  std::vector<MaterialBase> bases;   // digital materials only
-  bool printable_alone = true;       // false: only a component of a digital material
-  std::optional<PropertyRange>
-      modulus_pa;                      // Young's (tensile) modulus, Pa; absent only if not printable alone
-  std::optional<PropertyRange> shore;  // hardness points
-  char shore_scale = 0;                // 'A' or 'D'
+  std::string code;                         // Stratasys code, unique per generation: "RGD835", "FLX9870-DM"
+  std::vector<std::string> aliases;         // other codes the data sheet gives the same material
+  std::string name;                         // "VeroWhitePlus"
+  std::string family;                       // "Vero rigid", "rubber-like digital", ...
+  std::string generation = "any";           // the resins it assumes loaded: "tango", "agilus30" or "any"
+  bool digital = false;                     // mixed by the printer from `bases`
+  std::vector<MaterialBase> bases;          // digital materials only
+  bool printable_alone = true;              // false: only a component of a digital material
+  std::optional<PropertyRange> modulus_pa;  // Young's (tensile) modulus, Pa; none if not alone
+  std::optional<PropertyRange> shore;       // hardness points
+  char shore_scale = 0;                     // 'A' or 'D'
   std::optional<PropertyRange> density_kg_m3;
   std::optional<PropertyValue> poisson_ratio;  // 0 .. 0.5
   std::optional<PropertyValue> loss_factor;    // tan delta near 1 Hz at 20-25 C
