@@ -213,8 +213,9 @@ void OdeWorld::make_chain_joints(const FishModel& model, double tail_x) {
     dJointAttach(dJointCreateAMotor(world.get(), nullptr), parent, segments[i]);
   }
   // The chain step keeps every body exactly in the plane (angular velocity along z, a rotation about z),
-  // where ODE's gyroscopic term w x (I w) is exactly zero: skipping it saves its per-body products and
-  // changes no bit.
+  // where ODE's gyroscopic term w x (I w) is exactly zero. ODE's implicit form of it still solves a 3x3
+  // system per body per step (about a fifth of the step's instructions) and rounds in the 12th digit;
+  // off, the physics is the same.
   for (const dBodyID b : bodies) dBodySetGyroscopicMode(b, 0);
   const double erp = dWorldGetERP(world.get()), cfm = dWorldGetCFM(world.get());
   chain = std::make_unique<OdeChainStep>(std::move(bodies), std::move(joints), erp, cfm, cfm,
