@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <iomanip>
 #include <numbers>
+#include <set>
 #include <sstream>
 
 #include "core/error.h"
@@ -138,14 +139,12 @@ void stage_evolve(const PipelineDef& p, const PipelineOptions& o, const fs::path
 // The resins the materials are jetted from: the loaded ones where the printer has a state (a slot that
 // FLX980 or FLX930 fills is FLX930 on a printer loaded with it), else the fewest that make them all.
 std::string joined_resins(const MaterialDatabase& db, const std::vector<const Material*>& materials) {
-  std::vector<std::string> resins;
+  std::set<std::string> resins;
   if (db.printer().loaded_resins.empty()) {
-    resins = resins_needed(materials);
+    for (const std::string& r : resins_needed(materials)) resins.insert(r);
   } else {
     for (const Material* m : materials)
-      for (const std::string& r : db.resins_for(*m))
-        if (std::find(resins.begin(), resins.end(), r) == resins.end()) resins.push_back(r);
-    std::sort(resins.begin(), resins.end());
+      for (const std::string& r : db.resins_for(*m)) resins.insert(r);
   }
   std::string out;
   for (const auto& r : resins) {
