@@ -44,7 +44,8 @@ struct TrialsArgs {
   int labs = 1, rounds = 2;
   std::string arms = "both", truth = "in-family", lab_coefficients = "auto";
   bool quiet = false;
-  bool converged = false;  // plan, next, lab
+  bool converged = false;        // plan, next, lab
+  bool measured_prints = false;  // lab
   int threads = 0;
 };
 
@@ -251,6 +252,7 @@ LabOptions lab_options(const TrialsArgs& a) {
   o.replicates = parse_integer(a.replicates, "--replicates");
   o.threads = a.threads;
   o.converged = a.converged;
+  o.measured_prints = a.measured_prints;
   o.criterion = parse_next_criterion(a.criterion, "--criterion");
   for (const auto& f : split_list(a.frequencies))
     o.frequencies_hz.push_back(parse_quantity(f, Dimension::kFrequency, "--frequencies"));
@@ -387,6 +389,9 @@ void register_lab(CLI::App& c, const std::shared_ptr<TrialsArgs>& a, int& status
   lab->add_flag("--quiet", a->quiet, "no progress lines on stderr");
   lab->add_flag("--converged", a->converged,
                 "the model predicts every fin on its converged chain (as plan's)");
+  lab->add_flag("--measured-prints", a->measured_prints,
+                "each print's thickness (calipers) and static modulus (a cantilever test) measured, and "
+                "the calibration simulating the print as measured");
   lab->add_option("--truth", a->truth,
                   "in-family (finforge with other coefficients) or out-of-family (12 distributed segments, "
                   "the Munk term, other damping and moduli) [default: in-family]");

@@ -31,7 +31,8 @@ struct Lab {
   const MaterialDatabase& db;
   std::mt19937_64 rng;
   ThreadPool pool;
-  TrialPlan plan;  // every fin printed so far (designs as planned, nominal)
+  TrialPlan plan;  // every fin printed so far: as planned (nominal), or as measured (measured_prints)
+  std::vector<FinDesign> swum;  // the same fins as planned: what trials next must not pick again
   FinMeans data;
   long simulations = 0;
 
@@ -67,18 +68,31 @@ struct Lab {
     t.calibration.reset();
     return t;
   }
-  std::vector<double> true_speeds(const std::vector<FinDesign>& designs, bool as_drawn = false) {
-    std::vector<FinDesign> prints;
-    for (const auto& d : designs) prints.push_back(print_of(d, as_drawn));
+  std::vector<double> speeds_of(const std::vector<FinDesign>& prints) {
     const auto r = simulate_all(prints, pool);
     simulations += static_cast<long>(r.size());
     std::vector<double> v;
     for (const auto& x : r) v.push_back(x.valid ? x.steady_speed_m_s * 100.0 : 0.0);
     return v;
   }
+  std::vector<double> true_speeds(const std::vector<FinDesign>& designs, bool as_drawn = false) {
+    std::vector<FinDesign> prints;
+    for (const auto& d : designs) prints.push_back(print_of(d, as_drawn));
+    return speeds_of(prints);
+  }
+  // The print as the lab measured it: its thickness by calipers, its static modulus by a cantilever test.
+  FinDesign as_measured(FinDesign design, const FinDesign& print) {
+    std::normal_distribution<double> z;
+    design.fin.thickness_m = print.fin.thickness_m + o.truth.caliper_sd_m * z(rng);
+    design.fin.material.youngs_modulus_pa =
+        print.fin.material.youngs_modulus_pa * std::exp(o.truth.cantilever_modulus_sd * z(rng));
+    return design;
+  }
   // Prints and swims each design `replicates` times; adds them to the plan and the data.
   void measure(const std::vector<FinDesign>& designs, const std::vector<std::string>& names) {
-    const std::vector<double> v = true_speeds(designs);
+    std::vector<FinDesign> prints;
+    for (const auto& d : designs) prints.push_back(print_of(d));
+    const std::vector<double> v = speeds_of(prints);
     std::normal_distribution<double> z;
     for (std::size_t i = 0; i < designs.size(); ++i) {
       double sum = 0, ss = 0;
@@ -89,9 +103,11 @@ struct Lab {
       const double n = o.replicates;
       PlannedFin f;
       f.id = names[i] + "_" + std::to_string(plan.fins.size() + 1);
-      f.design = designs[i];
+      f.design = o.measured_prints ? as_measured(designs[i], prints[i]) : designs[i];
       f.design.calibration.reset();
       plan.fins.push_back(f);
+      swum.push_back(designs[i]);
+      swum.back().calibration.reset();
       data.mean_cm_s.push_back(sum / n);
       data.sd_cm_s.push_back(n > 1 ? std::sqrt(std::max(0.0, (ss - sum * sum / n) / (n - 1))) : 0.0);
       data.n.push_back(o.replicates);
@@ -161,7 +177,7 @@ std::vector<std::string> check_lab_options(const LabOptions& o, const MaterialDa
 
 LabResult run_simulated_lab(const LabOptions& o, const MaterialDatabase& db) {
   check_lab_options(o, db);
-  Lab lab{o, db, std::mt19937_64(o.seed), ThreadPool(resolve_thread_count(o.threads)), {}, {}, 0};
+  Lab lab{o, db, std::mt19937_64(o.seed), ThreadPool(resolve_thread_count(o.threads)), {}, {}, {}, 0};
   std::vector<FinDesign> six;
   for (const auto& code : kSixFins) six.push_back(paper_fin(db, code));
   NextOptions next = next_options_of(o);
@@ -180,7 +196,7 @@ LabResult run_simulated_lab(const LabOptions& o, const MaterialDatabase& db) {
                                      " printed fins): its coefficients and their uncertainty.";
     next.seed = o.seed * 1000003ULL + static_cast<std::uint64_t>(round);
     next.measured.clear();
-    for (const PlannedFin& f : lab.plan.fins) next.measured.push_back(f.design);
+    next.measured = lab.swum;
     const NextChoice choice = choose_next_fins(db, model, printable_candidates(db, model, next), next);
     LabRound r;
     r.fins_measured = static_cast<int>(lab.plan.fins.size());
@@ -273,6 +289,9 @@ nlohmann::json lab_to_json(const LabOptions& o, const LabResult& r) {
                                      {"added_mass_coupling", true},
                                      {"damping_scale", o.truth.damping_scale},
                                      {"modulus_factor", o.truth.modulus_factor}};
+  if (o.measured_prints)  // absent: calibrated on the designs as planned, as before
+    out["measured_prints"] = {{"caliper_sd_mm", o.truth.caliper_sd_m * 1e3},
+                              {"cantilever_modulus_sd", o.truth.cantilever_modulus_sd}};
   return out;
 }
 

@@ -38,6 +38,11 @@ struct LabTruth {
   int segments = 12;
   double damping_scale = 2.5;   // x every joint's retardation time
   double modulus_factor = 0.8;  // x every modulus
+  // What the lab measures on each print before it swims (LabOptions::measured_prints): its thickness
+  // with calipers (sd in metres) and its static bending modulus by a cantilever tip-deflection test
+  // (relative sd; the test's deflection and the thickness it divides by, cubed).
+  double caliper_sd_m = 0.01e-3;
+  double cantilever_modulus_sd = 0.05;
 };
 
 struct LabOptions {
@@ -50,6 +55,10 @@ struct LabOptions {
   int threads = 0;
   std::string coefficients = "auto";  // what each round's calibration may fit (calibration_fit.h)
   bool converged = false;  // the model predicts every fin on its converged chain (tank_resolution.h)
+  // Each print's thickness and static modulus measured (LabTruth's errors) and the calibration simulating
+  // the print as measured, not the design as planned: a print's own modulus (uniform over its grade's
+  // range) and thickness error move a soft fin's speed by about 10 %, more than the trials' noise.
+  bool measured_prints = false;
   NextCriterion criterion = NextCriterion::kPrediction;  // trials next's (next_fins.h)
   std::vector<double> frequencies_hz;  // trials next's candidates' gaits; empty: the paper's 0.9 Hz only
   std::vector<double> thicknesses_m;   // trials next's candidates' thicknesses; empty: 1, 1.5 and 2 mm

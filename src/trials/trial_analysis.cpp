@@ -85,6 +85,10 @@ bool read_measurement(const std::function<std::string(const char*)>& cell, const
     t.covariates.push_back(text.empty() ? std::numeric_limits<double>::quiet_NaN()
                                         : finite_number(text, at + ", column " + name));
   }
+  if (const std::string h = cell("print_thickness_mm"); !h.empty())
+    t.print_thickness_m = positive_number(h, at + ", column print_thickness_mm", "millimetres > 0") * 1e-3;
+  if (const std::string e = cell("print_modulus_mpa"); !e.empty())
+    t.print_modulus_pa = positive_number(e, at + ", column print_modulus_mpa", "megapascals > 0") * 1e6;
   const std::string time = cell("measured_time_s"), distance = cell("measured_distance_m");
   t.notes = cell("notes");
   if (const std::string track = cell("track_file"); !track.empty()) {
@@ -100,6 +104,32 @@ bool read_measurement(const std::function<std::string(const char*)>& cell, const
   t.time_s = positive_number(time, at + ", column measured_time_s", "seconds > 0");
   t.distance_m = positive_number(distance, at + ", column measured_distance_m", "metres > 0");
   return true;
+}
+
+// The plan with each fin as printed where the sheet measured its print (the mean of its rows' values): a
+// print's own modulus, anywhere in its grade's range, and its thickness error move a soft fin's speed
+// more than the trials' noise does (docs/lab-loop.md). A banded, voxel or tapered fin has no one modulus
+// or thickness to measure.
+TrialPlan as_printed(const TrialPlan& plan, const std::vector<MeasuredTrial>& trials) {
+  TrialPlan out = plan;
+  for (PlannedFin& f : out.fins) {
+    double h = 0, e = 0;
+    int nh = 0, ne = 0;
+    for (const MeasuredTrial& t : trials)
+      if (t.fin == f.id) {
+        if (t.print_thickness_m > 0) h += t.print_thickness_m, ++nh;
+        if (t.print_modulus_pa > 0) e += t.print_modulus_pa, ++ne;
+      }
+    if (nh + ne == 0) continue;
+    const FinDef& fin = f.design.fin;
+    if (!fin.bands.empty() || !fin.voxel_field.empty() || fin.tip_thickness_m > 0)
+      throw InputError("fin " + f.id + ", column " + (nh > 0 ? "print_thickness_mm" : "print_modulus_mpa") +
+                       ": the fin is banded, voxel-graded or tapered (expected a uniform fin: one thickness, "
+                       "one modulus)");
+    if (nh > 0) f.design.fin.thickness_m = h / nh;
+    if (ne > 0) f.design.fin.material.youngs_modulus_pa = e / ne;
+  }
+  return out;
 }
 
 // The calibrated design: the fastest measured fin with the fitted coefficients and their uncertainty.
@@ -257,8 +287,8 @@ TrialAnalysis analyze_trials(const TrialPlan& plan, const std::vector<MeasuredTr
       data.sd_cm_s.push_back(f.sd_cm_s);
       data.n.push_back(f.n);
     }
-    calibrate(plan, data, options.fit_thrust ? "drag+thrust" : options.coefficients, options.threads,
-              a.calibration, options.interrupt, options.progress);
+    calibrate(as_printed(plan, trials), data, options.fit_thrust ? "drag+thrust" : options.coefficients,
+              options.threads, a.calibration, options.interrupt, options.progress);
     if (a.calibration.done) write_calibrated_design(plan, a.fins, a.calibration);
   }
   return a;

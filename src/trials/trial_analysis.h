@@ -30,6 +30,9 @@ struct MeasuredTrial {
   // A trial measured from a tracked video (the sheet's track_file column): its speed and standard error.
   std::optional<double> tracked_speed_cm_s, tracked_se_cm_s;
   std::vector<double> covariates;  // per kCovariateColumns entry; NaN where the sheet has none
+  // The print as measured on the bench (the sheet's print_thickness_mm and print_modulus_mpa columns): its
+  // thickness by calipers, its static modulus by a cantilever test; 0 where not measured.
+  double print_thickness_m = 0.0, print_modulus_pa = 0.0;
   double speed_cm_s() const { return tracked_speed_cm_s ? *tracked_speed_cm_s : distance_m / time_s * 100.0; }
 };
 
@@ -40,7 +43,8 @@ const std::vector<std::string>& covariate_columns();
 // error); every other fault is an InputError naming the line and the column. Optional columns:
 // water_temperature_c and battery_v (covariates), track_file (a tracked video's CSV, relative to the
 // sheet's folder, in place of the stopwatch; trials/track.h) and track_length_unit (m, cm or mm, for a
-// track whose header states none).
+// track whose header states none), print_thickness_mm and print_modulus_mpa (the print as measured: the
+// calibration simulates each fin at the mean of its rows' values; a uniform fin's only).
 std::vector<MeasuredTrial> read_filled_sheet(const std::string& csv_text, const std::string& source,
                                              const TrialPlan& plan);
 

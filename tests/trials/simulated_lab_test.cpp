@@ -65,7 +65,7 @@ TEST(SimulatedLab, TwoRoundsOfTrialsNextFindTheBestFinWithinTenPercentAndBeatRan
 }
 
 // The out-of-family truth differs in structure: its speeds are not finforge's at any drag, and its file
-// says how it differs.
+// says how it differs; prints measured on the bench change the calibration, not the truth.
 TEST(SimulatedLab, TheOutOfFamilyTruthDiffersInStructureAndSaysHow) {
   LabOptions o;
   o.rounds = 0;
@@ -79,6 +79,13 @@ TEST(SimulatedLab, TheOutOfFamilyTruthDiffersInStructureAndSaysHow) {
   EXPECT_EQ(said[0].first, 0);
   EXPECT_EQ(said[0].second, in.simulations);
   o.on_round = nullptr;
+  // Each print measured on the bench: the same truth and trials, a calibration on the prints as measured.
+  o.measured_prints = true;
+  const LabResult measured = run_simulated_lab(o, default_material_database());
+  EXPECT_EQ(measured.rounds.front().held_out[0].true_cm_s, in.rounds.front().held_out[0].true_cm_s);
+  EXPECT_NE(measured.rounds.front().held_out[0].predicted_cm_s, in.rounds.front().held_out[0].predicted_cm_s);
+  EXPECT_EQ(lab_to_json(o, measured)["measured_prints"]["caliper_sd_mm"], 0.01);
+  o.measured_prints = false;
   o.truth.out_of_family = true;
   const LabResult out = run_simulated_lab(o, default_material_database());
   EXPECT_NE(in.rounds.front().true_cm_s, out.rounds.front().true_cm_s);

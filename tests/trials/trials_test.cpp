@@ -368,6 +368,64 @@ TEST(TrialAnalysis, CalibrationRecoversTheDragThatMadeTheMeasurements) {
   EXPECT_TRUE(json.contains("spearman"));
 }
 
+// Two prints off their designs (a grade's modulus anywhere in its range, the printer's thickness error):
+// measured on the bench and written on the sheet, the calibration simulates the prints, and recovers the
+// drag that made the measurements, which the designs as planned do not.
+TEST(TrialAnalysis, ThePrintsAsMeasuredAreWhatTheCalibrationSimulates) {
+  const auto dir = scratch_dir("as_printed");
+  TrialPlanDef def;
+  def.replicates = 2;
+  const TrialPlan plan = make_trial_plan(three_fins(dir), def, default_material_database());
+  const double true_drag = 0.6;
+  // id -> {thickness mm, modulus MPa} of its print.
+  std::map<std::string, std::pair<double, double>> print;
+  std::map<std::string, double> truth;
+  for (const auto& f : plan.fins) {
+    const double e = f.design.fin.material.youngs_modulus_pa;
+    const bool soft = e < 1e8;
+    print[f.id] = {soft ? (f.id.find("9860") != std::string::npos ? 1.15 : 0.88) : 1.0,
+                   (soft ? (f.id.find("9860") != std::string::npos ? 1.6 : 0.6) : 1.0) * e * 1e-6};
+    FinDesign p = f.design;
+    p.fin.thickness_m = print[f.id].first * 1e-3;
+    p.fin.material.youngs_modulus_pa = print[f.id].second * 1e6;
+    truth[f.id] = steady_speed_cm_s(p, true_drag, 1.0);
+  }
+  const std::string plain = filled_sheet(plan, [&](const PlannedFin& f) { return truth[f.id]; });
+  std::istringstream in(plain);
+  std::string line, measured;
+  std::getline(in, line);
+  measured = line + ",print_thickness_mm,print_modulus_mpa\n";
+  for (const auto& t : plan.trials) {
+    std::getline(in, line);
+    std::ostringstream row;
+    row.precision(12);
+    row << line << ',' << print[t.fin].first << ',' << print[t.fin].second << '\n';
+    measured += row.str();
+  }
+  AnalysisOptions options;
+  options.coefficients = "drag";
+  const TrialAnalysis as_planned = analyze_trials(plan, read_filled_sheet(plain, "sheet", plan), options);
+  const TrialAnalysis as_printed = analyze_trials(plan, read_filled_sheet(measured, "sheet", plan), options);
+  ASSERT_TRUE(as_planned.calibration.done && as_printed.calibration.done);
+  EXPECT_NEAR(as_printed.calibration.drag_after / true_drag, 1.0, 0.02);
+  EXPECT_LT(as_printed.calibration.rms_after_cm_s, 0.3 * as_planned.calibration.rms_after_cm_s);
+  // The calibrated design is the design, not its print.
+  const PlannedFin& best = *std::find_if(plan.fins.begin(), plan.fins.end(), [&](const PlannedFin& f) {
+    return as_printed.calibration.calibrated_design.fin.material.code == f.design.fin.material.code;
+  });
+  EXPECT_EQ(as_printed.calibration.calibrated_design.fin.thickness_m, best.design.fin.thickness_m);
+  // A bad value names its line and column.
+  std::string bad = measured;
+  bad.replace(bad.rfind(",1,"), 3, ",-1,");
+  try {
+    read_filled_sheet(bad, "sheet.csv", plan);
+    ADD_FAILURE() << "a negative thickness was read";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("column print_thickness_mm: -1 is not positive"), std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(TrialAnalysis, PartlyFilledSheetIsAnalysedOnItsFilledRowsAndNamesTheMissingOnes) {
   const auto dir = scratch_dir("partial");
   TrialPlanDef def;
