@@ -16,6 +16,7 @@
 #include "core/thread_pool.h"
 #include "optim/nelder_mead.h"
 #include "sim/batch.h"
+#include "sim/design_fields.h"
 #include "sim/design_io.h"
 #include "trials/track.h"
 #include "trials/trial_statistics.h"
@@ -77,6 +78,23 @@ void read_tracked_speed(const std::string& file, const std::string& unit, const 
   t.distance_m = speed.speed_m_s * t.time_s;
 }
 
+// A print's measured thickness or modulus (`scale`: the column's unit in SI), within the design field's
+// range (`key`, fin section); 0 where the cell is empty.
+double print_measurement(const std::string& text, const std::string& where, const char* key, double scale,
+                         const std::string& expected) {
+  if (text.empty()) return 0.0;
+  const double v = positive_number(text, where, expected) * scale;
+  const DesignField& field = *find_design_field("fin", key);
+  const double file_units = v / field.si_per_file;
+  if (file_units < field.min || file_units > field.max) {
+    std::ostringstream m;
+    m << where << ": " << text << " is out of range (expected " << field.min * field.si_per_file / scale
+      << " .. " << field.max * field.si_per_file / scale << ")";
+    throw InputError(m.str());
+  }
+  return v;
+}
+
 // The row's measurement (a stopwatch time and distance, or a track) and covariates; false: not swum yet.
 bool read_measurement(const std::function<std::string(const char*)>& cell, const std::string& at,
                       const std::string& source, const TrialPlan& plan, MeasuredTrial& t) {
@@ -85,10 +103,10 @@ bool read_measurement(const std::function<std::string(const char*)>& cell, const
     t.covariates.push_back(text.empty() ? std::numeric_limits<double>::quiet_NaN()
                                         : finite_number(text, at + ", column " + name));
   }
-  if (const std::string h = cell("print_thickness_mm"); !h.empty())
-    t.print_thickness_m = positive_number(h, at + ", column print_thickness_mm", "millimetres > 0") * 1e-3;
-  if (const std::string e = cell("print_modulus_mpa"); !e.empty())
-    t.print_modulus_pa = positive_number(e, at + ", column print_modulus_mpa", "megapascals > 0") * 1e6;
+  t.print_thickness_m = print_measurement(cell("print_thickness_mm"), at + ", column print_thickness_mm",
+                                          "thickness_mm", 1e-3, "millimetres > 0");
+  t.print_modulus_pa = print_measurement(cell("print_modulus_mpa"), at + ", column print_modulus_mpa",
+                                         "youngs_modulus_gpa", 1e6, "megapascals > 0");
   const std::string time = cell("measured_time_s"), distance = cell("measured_distance_m");
   t.notes = cell("notes");
   if (const std::string track = cell("track_file"); !track.empty()) {

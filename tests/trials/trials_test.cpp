@@ -424,6 +424,16 @@ TEST(TrialAnalysis, ThePrintsAsMeasuredAreWhatTheCalibrationSimulates) {
     EXPECT_NE(std::string(e.what()).find("column print_thickness_mm: -1 is not positive"), std::string::npos)
         << e.what();
   }
+  bad.replace(bad.rfind(",-1,"), 4, ",900,");  // 90 cm: outside the design field's range
+  try {
+    read_filled_sheet(bad, "sheet.csv", plan);
+    ADD_FAILURE() << "a 900 mm thickness was read";
+  } catch (const InputError& e) {
+    EXPECT_NE(
+        std::string(e.what()).find("column print_thickness_mm: 900 is out of range (expected 0.001 .. 50)"),
+        std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(TrialAnalysis, PartlyFilledSheetIsAnalysedOnItsFilledRowsAndNamesTheMissingOnes) {
