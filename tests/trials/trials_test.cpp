@@ -409,11 +409,12 @@ TEST(TrialAnalysis, ThePrintsAsMeasuredAreWhatTheCalibrationSimulates) {
   ASSERT_TRUE(as_planned.calibration.done && as_printed.calibration.done);
   EXPECT_NEAR(as_printed.calibration.drag_after / true_drag, 1.0, 0.02);
   EXPECT_LT(as_printed.calibration.rms_after_cm_s, 0.3 * as_planned.calibration.rms_after_cm_s);
-  // The calibrated design is the design, not its print.
-  const PlannedFin& best = *std::find_if(plan.fins.begin(), plan.fins.end(), [&](const PlannedFin& f) {
-    return as_printed.calibration.calibrated_design.fin.material.code == f.design.fin.material.code;
-  });
-  EXPECT_EQ(as_printed.calibration.calibrated_design.fin.thickness_m, best.design.fin.thickness_m);
+  // Each fin's calibrated speed is its print's (the soft prints 12-15 % off in thickness), and the
+  // calibrated design is the design (every fin here is 1 mm as planned), not its print.
+  for (std::size_t i = 0; i < plan.fins.size(); ++i)
+    EXPECT_NEAR(as_printed.calibration.calibrated_cm_s[i] / truth[plan.fins[i].id], 1.0, 0.02)
+        << plan.fins[i].id;
+  EXPECT_EQ(as_printed.calibration.calibrated_design.fin.thickness_m, 1e-3);
   // A bad value names its line and column.
   std::string bad = measured;
   bad.replace(bad.rfind(",1,"), 3, ",-1,");
